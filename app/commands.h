@@ -1,0 +1,31 @@
+// The `puppetry` subcommands: each registers its options and runs as a thin layer over the libraries.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "motion/motion.h"
+#include "motion/normalise.h"
+
+namespace puppetry::app {
+
+// Exit codes shared by every subcommand.
+constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
+
+// Registers a subcommand on `app`; the returned function runs it after parsing.
+using Runner = std::function<int()>;
+Runner add_info_command(CLI::App& app);
+Runner add_convert_command(CLI::App& app);
+
+// Loads a BVH file, or a built-in sample named "builtin:walk".
+motion::Motion load_input(const std::string& spec);
+std::string builtin_help();
+
+// --unit and --up, shared by the commands that normalise.
+struct FrameOptions {
+  std::string unit, up;
+  void add_to(CLI::App& command);
+  motion::NormaliseOptions normalise_options() const;  // throws motion::Error on bad values
+};
+
+}  // namespace puppetry::app

@@ -1,0 +1,32 @@
+// puppetry: drive any creature with any other creature's motion, and check it could really happen.
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "motion/error.h"
+
+int main(int argc, char** argv) {
+  using namespace puppetry::app;
+  CLI::App app{"Puppetry: retarget motion between any skeletons and validate it physically."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "puppetry 0.1.0");
+  const Runner info = add_info_command(app);
+  const Runner convert = add_convert_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    if (app.got_subcommand("info")) return info();
+    if (app.got_subcommand("convert")) return convert();
+  } catch (const puppetry::motion::Error& e) {
+    std::fprintf(stderr, "puppetry: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "puppetry: %s\n", e.what());
+    return kExitFailure;
+  }
+  return kExitBadInput;
+}

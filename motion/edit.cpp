@@ -1,0 +1,297 @@
+#include "motion/edit.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include "motion/error.h"
+
+namespace puppetry::motion {
+
+namespace {
+
+std::string with_case_of(const std::string& word, const std::string& model) {
+  std::string out = word;
+  for (size_t i = 0; i < out.size() && i < model.size(); ++i)
+    out[i] = std::isupper(static_cast<unsigned char>(model[i])) ? std::toupper(static_cast<unsigned char>(out[i]))
+                                                                 : std::tolower(static_cast<unsigned char>(out[i]));
+  return out;
+}
+
+bool is_separator(char c) { return c == '_' || c == '.' || c == '-' || c == ' '; }
+
+// Names a left/right partner of `name` could have, most specific convention first.
+std::vector<std::string> partner_candidates(const std::string& name) {
+  std::vector<std::string> out;
+  std::string lower = name;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const auto& [from, to] : {std::pair<const char*, const char*>{"left", "right"}, {"right", "left"}}) {
+    const size_t at = lower.find(from);
+    if (at != std::string::npos) {
+      const std::string model = name.substr(at, std::string(from).size());
+      out.push_back(name.substr(0, at) + with_case_of(to, model) + name.substr(at + model.size()));
+    }
+  }
+  auto swap_letter = [](char c) -> char {
+    switch (c) {
+      case 'L': return 'R';
+      case 'R': return 'L';
+      case 'l': return 'r';
+      case 'r': return 'l';
+      default: return 0;
+    }
+  };
+  const size_t n = name.size();
+  // Prefix: "L" before an upper-case letter or separator (LHipJoint, L_arm, l_arm).
+  if (n >= 2 && swap_letter(name[0]) &&
+      (std::isupper(static_cast<unsigned char>(name[1])) || is_separator(name[1])))
+    out.push_back(std::string(1, swap_letter(name[0])) + name.substr(1));
+  // Suffix: separator then L/R (arm_l, hand.L, leg-R, "foot L").
+  if (n >= 2 && swap_letter(name[n - 1]) && is_separator(name[n - 2]))
+    out.push_back(name.substr(0, n - 1) + swap_letter(name[n - 1]));
+  // Infix: separator, L/R, separator (leg_l_upper).
+  for (size_t i = 1; i + 1 < n; ++i)
+    if (swap_letter(name[i]) && is_separator(name[i - 1]) && is_separator(name[i + 1]))
+      out.push_back(name.substr(0, i) + swap_letter(name[i]) + name.substr(i + 1));
+  return out;
+}
+
+Quat reflect(const Quat& q, int axis) {
+  // S R S with S = reflection across the plane normal to `axis`: keep that axis' component, negate the others.
+  Quat r{q.w, -q.x, -q.y, -q.z};
+  (&r.x)[axis] = (&q.x)[axis];
+  return r;
+}
+
+Vec3 reflect(Vec3 v, int axis) {
+  v[axis] = -v[axis];
+  return v;
+}
+
+bool same_layout(const Skeleton& a, const Skeleton& b) {
+  if (a.joint_count() != b.joint_count()) return false;
+  for (int j = 0; j < a.joint_count(); ++j)
+    if (a.joints[j].name != b.joints[j].name || a.joints[j].parent != b.joints[j].parent ||
+        a.joints[j].channels != b.joints[j].channels)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<int> mirror_map_from_names(const Skeleton& skel) {
+  std::vector<int> map(skel.joint_count());
+  for (int j = 0; j < skel.joint_count(); ++j) {
+    map[j] = j;
+    for (const std::string& candidate : partner_candidates(skel.joints[j].name)) {
+      const int k = skel.find(candidate);
+      if (k >= 0 && k != j) {
+        map[j] = k;
+        break;
+      }
+    }
+  }
+  for (int j = 0; j < skel.joint_count(); ++j)
+    if (map[map[j]] != j) map[j] = j;  // one-sided match: leave both unpaired rather than guess
+  return map;
+}
+
+std::vector<int> mirror_map_from_pairs(const Skeleton& skel,
+                                       const std::vector<std::pair<std::string, std::string>>& pairs) {
+  std::vector<int> map(skel.joint_count());
+  for (int j = 0; j < skel.joint_count(); ++j) map[j] = j;
+  for (const auto& [left, right] : pairs) {
+    const int a = skel.find(left), b = skel.find(right);
+    if (a < 0) throw Error("mirror pair: no joint named '" + left + "'");
+    if (b < 0) throw Error("mirror pair: no joint named '" + right + "'");
+    if (map[a] != a || map[b] != b) throw Error("mirror pair: '" + left + "' or '" + right + "' is paired twice");
+    map[a] = b;
+    map[b] = a;
+  }
+  return map;
+}
+
+int lateral_axis(const Skeleton& skel, const std::vector<int>& map) {
+  const std::vector<Vec3> rest = skel.rest_positions();
+  Vec3 spread = Vec3::Zero();
+  for (int j = 0; j < skel.joint_count(); ++j) spread += (rest[j] - rest[map[j]]).cwiseAbs();
+  int axis = 0;
+  spread.maxCoeff(&axis);
+  return spread.maxCoeff() > 0 ? axis : 0;
+}
+
+Motion mirror(const Motion& m, const std::vector<int>& map, int axis) {
+  if (static_cast<int>(map.size()) != m.joint_count()) throw Error("mirror: the map does not fit the skeleton");
+  if (axis < 0 || axis > 2) throw Error("mirror: axis must be 0, 1 or 2");
+  Motion out = m;
+  for (int f = 0; f < m.frame_count(); ++f)
+    for (int j = 0; j < m.joint_count(); ++j) {
+      out.rotation(f, j) = reflect(m.rotation(f, map[j]), axis);
+      if (m.skeleton.joints[j].has_position()) out.translation(f, j) = reflect(m.translation(f, map[j]), axis);
+    }
+  return out;
+}
+
+Motion rotate_about_up(const Motion& m, double angle_rad) {
+  const Quat q = from_angle_axis(angle_rad, Vec3::UnitY());
+  Motion out = m;
+  for (int f = 0; f < m.frame_count(); ++f) {
+    out.rotation(f, 0) = mul(q, m.rotation(f, 0));
+    out.translation(f, 0) = rotate(q, m.translation(f, 0));
+  }
+  return out;
+}
+
+Motion translate(const Motion& m, const Vec3& offset) {
+  Motion out = m;
+  for (int f = 0; f < m.frame_count(); ++f) out.translation(f, 0) += offset;
+  if (!m.skeleton.joints[0].has_position()) out.skeleton.joints[0].offset += offset;
+  return out;
+}
+
+Motion crop(const Motion& m, int first, int end) {
+  if (first < 0 || end > m.frame_count() || first >= end)
+    throw Error("crop " + std::to_string(first) + ":" + std::to_string(end) + " does not fit a motion of " +
+                std::to_string(m.frame_count()) + " frames");
+  Motion out;
+  out.skeleton = m.skeleton;
+  out.frame_time_s = m.frame_time_s;
+  const size_t J = m.joint_count();
+  out.rotations.assign(m.rotations.begin() + first * J, m.rotations.begin() + end * J);
+  out.translations.assign(m.translations.begin() + first * J, m.translations.begin() + end * J);
+  return out;
+}
+
+Motion concatenate(const Motion& a, const Motion& b) {
+  if (!same_layout(a.skeleton, b.skeleton)) throw Error("concatenate: the two motions have different skeletons");
+  if (std::abs(a.frame_time_s - b.frame_time_s) > 1e-9)
+    throw Error("concatenate: frame times differ; resample one motion first");
+  Motion out = a;
+  out.rotations.insert(out.rotations.end(), b.rotations.begin(), b.rotations.end());
+  out.translations.insert(out.translations.end(), b.translations.begin(), b.translations.end());
+  return out;
+}
+
+Motion resample(const Motion& m, double fps) {
+  if (!(fps > 0) || !std::isfinite(fps)) throw Error("resample: fps must be a positive number");
+  const int F = m.frame_count(), J = m.joint_count();
+  if (F == 0) {
+    Motion out = m;
+    out.frame_time_s = 1 / fps;
+    return out;
+  }
+  const double span_s = (F - 1) * m.frame_time_s;
+  const int frames = static_cast<int>(std::floor(span_s * fps + 1e-9)) + 1;
+  Motion out = rest_motion(m.skeleton, frames, 1 / fps);
+  for (int k = 0; k < frames; ++k) {
+    const double src = std::min(k / fps / m.frame_time_s, static_cast<double>(F - 1));
+    const int i = std::min(static_cast<int>(src), F - 1), i1 = std::min(i + 1, F - 1);
+    const double t = src - i;
+    for (int j = 0; j < J; ++j) {
+      out.rotation(k, j) = slerp(m.rotation(i, j), m.rotation(i1, j), t);
+      out.translation(k, j) = (1 - t) * m.translation(i, j) + t * m.translation(i1, j);
+    }
+  }
+  return out;
+}
+
+Motion reverse(const Motion& m) {
+  Motion out = m;
+  const int F = m.frame_count();
+  for (int f = 0; f < F; ++f)
+    for (int j = 0; j < m.joint_count(); ++j) {
+      out.rotation(f, j) = m.rotation(F - 1 - f, j);
+      out.translation(f, j) = m.translation(F - 1 - f, j);
+    }
+  return out;
+}
+
+Motion remove_joints(const Motion& m, const std::vector<std::string>& names) {
+  const Skeleton& skel = m.skeleton;
+  const int J = skel.joint_count(), F = m.frame_count();
+  std::vector<bool> removed(J, false);
+  for (const std::string& name : names) {
+    const int j = skel.find(name);
+    if (j < 0) throw Error("remove joints: no joint named '" + name + "'");
+    if (j == 0) throw Error("remove joints: cannot remove the root '" + name + "'");
+    removed[j] = true;
+  }
+  std::vector<int> new_index(J, -1);
+  Skeleton out_skel;
+  for (int j = 0; j < J; ++j) {
+    if (removed[j]) continue;
+    new_index[j] = out_skel.joint_count();
+    Joint joint = skel.joints[j];
+    int p = joint.parent;
+    while (p >= 0 && removed[p]) {  // fold the removed ancestors' rest offsets into this joint
+      joint.offset += skel.joints[p].offset;
+      p = skel.joints[p].parent;
+    }
+    joint.parent = p >= 0 ? new_index[p] : -1;
+    out_skel.joints.push_back(joint);
+  }
+  // Per frame: the kept joint's new local transform is the product along the removed chain.
+  std::vector<Quat> rot(static_cast<size_t>(F) * out_skel.joint_count());
+  std::vector<Vec3> trans(rot.size());
+  std::vector<bool> moves(out_skel.joint_count(), false), turns(out_skel.joint_count(), false);
+  for (int f = 0; f < F; ++f)
+    for (int j = 0; j < J; ++j) {
+      if (removed[j]) continue;
+      Quat q = m.rotation(f, j);
+      Vec3 t = m.translation(f, j);
+      for (int p = skel.joints[j].parent; p >= 0 && removed[p]; p = skel.joints[p].parent) {
+        t = m.translation(f, p) + rotate(m.rotation(f, p), t);
+        q = mul(m.rotation(f, p), q);
+      }
+      const size_t i = static_cast<size_t>(f) * out_skel.joint_count() + new_index[j];
+      rot[i] = q;
+      trans[i] = t;
+      const Joint& kept = out_skel.joints[new_index[j]];
+      if (!kept.has_position() && (t - kept.offset).norm() > 1e-9 * (1 + kept.offset.norm())) moves[new_index[j]] = true;
+      if (!kept.has_rotation() && angle_between(q, quat_identity()) > 1e-9) turns[new_index[j]] = true;
+    }
+  for (int k = 0; k < out_skel.joint_count(); ++k) {
+    auto& ch = out_skel.joints[k].channels;
+    if (moves[k]) ch.insert(ch.begin(), {Channel::Xposition, Channel::Yposition, Channel::Zposition});
+    if (turns[k]) ch.insert(ch.end(), {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation});
+  }
+  // End sites: kept joints keep theirs; a joint whose children were all removed gets one.
+  for (const EndSite& e : skel.end_sites)
+    if (!removed[e.parent]) out_skel.end_sites.push_back({new_index[e.parent], e.offset});
+  for (int j = 1; j < J; ++j) {
+    const int p = skel.joints[j].parent;
+    if (!removed[j] || removed[p]) continue;
+    const int np = new_index[p];
+    const bool has_child = std::any_of(out_skel.joints.begin(), out_skel.joints.end(),
+                                       [&](const Joint& c) { return c.parent == np; });
+    if (!has_child && out_skel.end_site_of(np) < 0) out_skel.end_sites.push_back({np, skel.joints[j].offset});
+  }
+  Motion out;
+  out.skeleton = std::move(out_skel);
+  out.frame_time_s = m.frame_time_s;
+  out.rotations = std::move(rot);
+  out.translations = std::move(trans);
+  return out;
+}
+
+Motion rescale(const Motion& m, double factor) {
+  if (!(factor > 0) || !std::isfinite(factor)) throw Error("rescale: the factor must be a positive number");
+  Motion out = m;
+  for (Joint& j : out.skeleton.joints) j.offset *= factor;
+  for (EndSite& e : out.skeleton.end_sites) e.offset *= factor;
+  for (Vec3& t : out.translations) t *= factor;
+  return out;
+}
+
+Motion change_basis(const Motion& m, const Mat3& r) {
+  const Quat q = from_matrix(r), qi = conjugate(q);
+  Motion out = m;
+  for (Joint& j : out.skeleton.joints) j.offset = r * j.offset;
+  for (EndSite& e : out.skeleton.end_sites) e.offset = r * e.offset;
+  for (Vec3& t : out.translations) t = r * t;
+  for (Quat& rot : out.rotations) rot = normalize(mul(mul(q, rot), qi));
+  return out;
+}
+
+}  // namespace puppetry::motion

@@ -1,0 +1,42 @@
+// Edits: each takes a motion and returns a new one; the input is never modified.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "motion/motion.h"
+
+namespace puppetry::motion {
+
+// Mirror partner of every joint (itself when central), from naming conventions: Left/Right,
+// L/R prefixes (LHipJoint), _l/_r, .L/.R, -L/-R suffixes. Partners must both exist.
+std::vector<int> mirror_map_from_names(const Skeleton& skeleton);
+// The same from explicit (left, right) name pairs; joints not named map to themselves. Throws Error.
+std::vector<int> mirror_map_from_pairs(const Skeleton& skeleton,
+                                       const std::vector<std::pair<std::string, std::string>>& pairs);
+// Coordinate axis (0 = X, 1 = Y, 2 = Z) that separates left from right partners in the rest pose.
+int lateral_axis(const Skeleton& skeleton, const std::vector<int>& mirror_map);
+// Reflects the motion across the plane normal to `axis` and swaps left and right joints, keeping
+// the skeleton. Exact for a symmetric skeleton.
+Motion mirror(const Motion& motion, const std::vector<int>& mirror_map, int axis);
+
+// Rotates the whole motion by `angle_rad` about the vertical axis through the origin (Y-up frame).
+Motion rotate_about_up(const Motion& motion, double angle_rad);
+Motion translate(const Motion& motion, const Vec3& offset);
+// Frames [first, end). Throws Error on an empty or out-of-range span.
+Motion crop(const Motion& motion, int first, int end);
+// `b` after `a`; the skeletons must match in names, parents and channels, and so must frame times.
+Motion concatenate(const Motion& a, const Motion& b);
+// Resamples to `fps` over the same duration: slerp for rotations, lerp for translations.
+Motion resample(const Motion& motion, double fps);
+Motion reverse(const Motion& motion);
+// Removes the named joints. A removed joint's transform folds into its kept descendants (which
+// gain position channels if the fold makes them move), so kept joints keep their world poses.
+// A joint left without children gets an end site where its first removed child was.
+Motion remove_joints(const Motion& motion, const std::vector<std::string>& names);
+// Scales every length (offsets, end sites, translations) by `factor`.
+Motion rescale(const Motion& motion, double factor);
+// Change of basis: every world point p becomes R p (offsets, translations and rotations rotated).
+Motion change_basis(const Motion& motion, const Mat3& rotation);
+
+}  // namespace puppetry::motion

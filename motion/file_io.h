@@ -1,0 +1,14 @@
+// Whole-file reads and atomic writes: a file Puppetry writes appears whole or not at all.
+#pragma once
+#include <string>
+#include <string_view>
+
+namespace puppetry::motion {
+
+// Throws Error("path: cannot read: reason").
+std::string read_file(const std::string& path);
+// Writes `contents` to a temporary file beside `path`, flushes it, then renames it over `path`.
+// Throws std::runtime_error on failure and leaves no partial file behind.
+void write_file_atomic(const std::string& path, std::string_view contents);
+
+}  // namespace puppetry::motion

@@ -1,0 +1,50 @@
+// Normalise: bring any motion to the canonical frame (meters, Y-up, on the floor at rest), and
+// say what was detected and done: silent unit and axis guesses are what breaks peer tools.
+#pragma once
+#include <optional>
+#include <string>
+
+#include "motion/motion.h"
+
+namespace puppetry::motion {
+
+enum class LengthUnit { Meter, Centimeter, Millimeter, Inch, Cmu };
+const char* unit_name(LengthUnit unit);   // "m", "cm", "mm", "inch", "cmu"
+double meters_per_unit(LengthUnit unit);  // CMU's unit is 0.0564 m (hips ≈ 17 units high)
+LengthUnit parse_unit(const std::string& text);  // throws Error
+
+// An up direction: a coordinate axis (0 = X, 1 = Y, 2 = Z) and a sign.
+struct UpAxis {
+  int axis = 1;
+  int sign = 1;
+  std::string name() const;                 // "+Y", "-Z", …
+  static UpAxis parse(const std::string& text);  // "y", "+Z", "-x"; throws Error
+};
+
+struct NormaliseOptions {
+  std::optional<LengthUnit> unit;  // detected when unset
+  std::optional<UpAxis> up;        // detected when unset
+  bool to_floor = true;            // shift vertically so the lowest point at rest is at y = 0
+};
+
+struct NormaliseReport {
+  LengthUnit unit = LengthUnit::Meter;
+  bool unit_detected = false;
+  std::string unit_reason;
+  UpAxis up;
+  bool up_detected = false;
+  std::string up_reason;
+  double scale_factor = 1;      // file units → meters
+  double ground_offset_m = 0;   // added to every height after scaling
+  double height_m = 0;          // rest-pose height in the canonical frame
+};
+
+UpAxis detect_up_axis(const Motion& motion, std::string* reason = nullptr);
+// `up` is the file's up axis; the height along it picks the unit.
+LengthUnit detect_unit(const Motion& motion, const UpAxis& up, std::string* reason = nullptr);
+Motion normalise(const Motion& motion, const NormaliseOptions& options = {}, NormaliseReport* report = nullptr);
+
+// Rest-pose extent along the up axis, in the motion's own unit.
+double rest_height(const Skeleton& skeleton, const UpAxis& up = {});
+
+}  // namespace puppetry::motion

@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include "../test_data.h"
+#include "motion/bvh.h"
+#include "motion/error.h"
+#include "motion/edit.h"
+#include "motion/fk.h"
+#include "motion/normalise.h"
+#include "motion/sample.h"
+
+using namespace puppetry::motion;
+
+TEST(NormaliseShared, DetectsUnitAndUpAxisOfEveryFile) {
+  REQUIRE_SHARED_DATA();
+  const std::string root = puppetry::test::shared_data_dir() + "/";
+  for (const std::string& path : puppetry::test::shared_bvh_files()) {
+    SCOPED_TRACE(path);
+    const LengthUnit expected = path.find("cmu-cgspeed-mb") != std::string::npos ? LengthUnit::Cmu : LengthUnit::Centimeter;
+    NormaliseReport r;
+    const Motion m = normalise(read_bvh(path), {}, &r);
+    EXPECT_EQ(r.unit, expected) << r.unit_reason;
+    EXPECT_EQ(r.up.name(), "+Y") << r.up_reason;
+    EXPECT_TRUE(r.unit_detected);
+    // On the floor: the lowest point of a typical frame is within a few cm of y = 0, and hardly
+    // any frame dips below it (CMU's first frame, a synthetic T-pose placed elsewhere, may).
+    const Poses p = forward_kinematics(m);
+    std::vector<double> lowest;
+    for (int f = 0; f < p.frames; ++f) {
+      double y = 1e9;
+      for (int i = 0; i < p.points(); ++i) y = std::min(y, p.position(f, i).y());
+      lowest.push_back(y);
+    }
+    std::sort(lowest.begin(), lowest.end());
+    EXPECT_GT(lowest[lowest.size() / 50], -0.03);
+    EXPECT_GT(lowest[lowest.size() / 2], -0.01);
+    EXPECT_LT(lowest[lowest.size() / 2], 0.06);
+  }
+}
+
+TEST(NormaliseShared, HumansComeOutHumanSized) {
+  REQUIRE_SHARED_DATA();
+  for (const char* f : {"cmu-cgspeed-mb/02_01.bvh", "mesh2motion-cc0/bvh/human_Walk_Loop.bvh"}) {
+    NormaliseReport r;
+    normalise(read_bvh(puppetry::test::shared_file(f)), {}, &r);
+    EXPECT_GT(r.height_m, 1.3) << f;
+    EXPECT_LT(r.height_m, 2.1) << f;
+  }
+}
+
+TEST(Normalise, UndoesZUpMillimetres) {
+  const Motion m = sample_walk();  // meters, Y-up
+  // Make a Z-up file in millimetres: rotate +Y onto +Z, scale ×1000, lift 0.3 m.
+  const Mat3 y_to_z = to_matrix(from_to(Vec3::UnitY(), Vec3::UnitZ()));
+  const Motion file = translate(rescale(change_basis(m, y_to_z), 1000), Vec3(0, 0, 300));
+  NormaliseReport r;
+  const Motion back = normalise(file, {}, &r);
+  EXPECT_EQ(r.up.name(), "+Z") << r.up_reason;
+  EXPECT_EQ(r.unit, LengthUnit::Millimeter) << r.unit_reason;
+  EXPECT_NEAR(r.ground_offset_m, -0.3 - 0.0, 0.05);
+  const Poses a = forward_kinematics(normalise(m)), b = forward_kinematics(back);
+  for (size_t i = 0; i < a.positions.size(); ++i) EXPECT_LT((a.positions[i] - b.positions[i]).norm(), 1e-9);
+}
+
+TEST(Normalise, GivenOptionsWinAndAreReported) {
+  NormaliseOptions o;
+  o.unit = LengthUnit::Centimeter;
+  o.up = UpAxis::parse("y");
+  NormaliseReport r;
+  normalise(sample_walk(), o, &r);
+  EXPECT_FALSE(r.unit_detected);
+  EXPECT_EQ(r.unit_reason, "given");
+  EXPECT_DOUBLE_EQ(r.scale_factor, 0.01);
+  EXPECT_THROW(parse_unit("furlong"), Error);
+  EXPECT_THROW(UpAxis::parse("w"), Error);
+  EXPECT_EQ(UpAxis::parse("-z").name(), "-Z");
+}
