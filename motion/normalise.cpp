@@ -127,12 +127,12 @@ UpAxis detect_up_axis(const Motion& m, std::string* reason) {
   above.cwiseAbs().maxCoeff(&up.axis);
   up.sign = above[up.axis] >= 0 ? 1 : -1;
   // Leave BVH's usual +Y only when the floor agrees: a creature lying still can hold its limbs
-  // all to one side, but it still rests its weight on the floor.
+  // all to one side, but it still rests its weight on the floor (a clear majority decides).
   bool kept_y = false;
   if (up.axis != 1) {
     Vec3 dir = Vec3::Zero();
     dir[up.axis] = up.sign;
-    if (floor_support(poses, Vec3::UnitY()) >= floor_support(poses, dir)) {
+    if (1.5 * floor_support(poses, Vec3::UnitY()) >= floor_support(poses, dir)) {
       up = UpAxis{};
       kept_y = true;
     }

@@ -194,9 +194,16 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
   std::vector<double> root_h(poses.frames);
   for (int f = 0; f < poses.frames; ++f) root_h[f] = poses.position(f, 0).y() - floor_y;
   const double body_h = std::max(percentile(root_h, 0.5), 0.3 * size);
+  // Height of a joint's sole: the lower of the joint and its end sites (a paw below a wrist).
   auto low_height = [&](int joint) {
+    std::vector<int> points = {joint};
+    for (size_t e = 0; e < skel.end_sites.size(); ++e)
+      if (skel.end_sites[e].parent == joint) points.push_back(J + static_cast<int>(e));
     std::vector<double> h(poses.frames);
-    for (int f = 0; f < poses.frames; ++f) h[f] = poses.position(f, joint).y() - floor_y;
+    for (int f = 0; f < poses.frames; ++f) {
+      h[f] = 1e300;
+      for (int p : points) h[f] = std::min(h[f], poses.position(f, p).y() - floor_y);
+    }
     return poses.frames ? percentile(h, 0.1) : rest[joint].y() - lo.y();
   };
   auto reaches_ground = [&](int joint) { return low_height(joint) < 0.25 * body_h; };
@@ -250,19 +257,36 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
   auto effector_joint = [&](const Candidate& c) {
     int j = c.leaves[0];
     for (int l : c.leaves) j = lowest_common_ancestor(skel, j, l);
+    if (c.guess.role == Role::Head)  // a beak or jaw joint hangs off the joint named "head"
+      for (int a = j; a > 0; a = skel.joints[a].parent) {
+        const std::vector<std::string> w = name_words(skel.joints[a].name);
+        if (std::find(w.begin(), w.end(), "head") != w.end()) return a;
+      }
     return j;
   };
   const bool has_hands = std::any_of(cands.begin(), cands.end(), [](const Candidate& c) {
     return c.guess.role == Role::Forelimb && !c.guess.leg;
   });
-  // Forward: from the root towards the head, in the rest pose.
-  Vec3 forward = Vec3::UnitZ();
+  // Placement uses the first frame when there is one: a bind pose may fold the limbs together.
+  std::vector<Vec3> pose = rest;
+  if (poses.frames > 0)
+    for (int i = 0; i < poses.points(); ++i) pose[i] = poses.position(0, i);
+  // Forward: from the tail (or the root) towards the head.
+  Vec3 forward = Vec3::UnitZ(), back = pose[0];
+  for (const Candidate& c : cands)
+    if (c.guess.role == Role::Tail) back = pose[effector_joint(c)];
   for (const Candidate& c : cands)
     if (c.guess.role == Role::Head) {
-      Vec3 d = rest[effector_joint(c)] - rest[0];
+      Vec3 d = pose[effector_joint(c)] - back;
       d.y() = 0;
       if (d.norm() > 1e-6 * size) forward = d.normalized();
     }
+  // Legs the names leave unplaced split about their own centre: front half fore, back half hind.
+  Vec3 legs_centre = Vec3::Zero();
+  int unplaced = 0;
+  for (const Candidate& c : cands)
+    if (!c.guess.role) legs_centre += pose[effector_joint(c)], ++unplaced;
+  if (unplaced) legs_centre /= unplaced;
   for (const Candidate& c : cands) {
     Effector e;
     e.joint = effector_joint(c);
@@ -271,13 +295,13 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
     if (c.guess.role) {
       e.role = *c.guess.role;
     } else {  // a leg the names leave unplaced: hind when the creature has hands, else by position
-      const double ahead = (rest[e.joint] - rest[0]).dot(forward);
+      const double ahead = (pose[e.joint] - legs_centre).dot(forward);
       e.role = (!has_hands && ahead > 0.05 * size) ? Role::Forelimb : Role::Hindlimb;
       if (!has_hands) e.reason += "+geometry";
     }
     if (e.side == Side::Center && e.role != Role::Head && e.role != Role::Tail) {
       const Vec3 lateral = Vec3::UnitY().cross(forward);  // points to the creature's left
-      const double x = (rest[e.joint] - rest[0]).dot(lateral);
+      const double x = (pose[e.joint] - pose[0]).dot(lateral);
       if (std::abs(x) > 0.02 * size) e.side = x > 0 ? Side::Left : Side::Right;
     }
     const bool limb = e.role == Role::Forelimb || e.role == Role::Hindlimb;
@@ -320,7 +344,7 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
     if (rank[static_cast<int>(a.role)] != rank[static_cast<int>(b.role)])
       return rank[static_cast<int>(a.role)] < rank[static_cast<int>(b.role)];
     if (side_rank(a.side) != side_rank(b.side)) return side_rank(a.side) < side_rank(b.side);
-    return (rest[a.joint] - rest[0]).dot(forward) > (rest[b.joint] - rest[0]).dot(forward);
+    return (pose[a.joint] - pose[0]).dot(forward) > (pose[b.joint] - pose[0]).dot(forward);
   });
   return roles;
 }

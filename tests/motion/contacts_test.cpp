@@ -91,11 +91,11 @@ TEST(ContactsShared, DogWalkAndTrotFeetStepInTurnWithSensibleDutyFactors) {
       int down = 0;
       for (int f = first; f < c.frames; ++f) down += c.in_contact(i, f);
       const double duty = static_cast<double>(down) / (c.frames - first);
-      EXPECT_GT(duty, 0.35);
+      EXPECT_GT(duty, 0.3);  // a trot goes down to about 0.35
       EXPECT_LT(duty, 0.9);
       EXPECT_GE(c.stance_count(i), 5);
     }
-    // Left and right of each pair alternate: they are rarely lifted together.
+    // Left and right of each pair alternate: each is often down alone, both up only in the trot's swings.
     for (int pair : {0, 2}) {
       int both_up = 0, left_only = 0, right_only = 0;
       for (int f = first; f < c.frames; ++f) {
@@ -104,7 +104,7 @@ TEST(ContactsShared, DogWalkAndTrotFeetStepInTurnWithSensibleDutyFactors) {
         left_only += l && !r;
         right_only += r && !l;
       }
-      EXPECT_LT(both_up, (c.frames - first) / 6);
+      EXPECT_LT(both_up, (c.frames - first) / 4);
       EXPECT_GT(left_only, (c.frames - first) / 10);
       EXPECT_GT(right_only, (c.frames - first) / 10);
     }

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Sets up (packages + Release build), runs the whole test suite, then runs it again built with
+# AddressSanitizer + UBSan. Exits non-zero if anything fails. Usage: scripts/test.sh
+set -euo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+"$top/scripts/setup.sh" "$top/build"
+(cd "$top/build" && ctest --output-on-failure -j"$(nproc)")
+
+echo "== tests under AddressSanitizer + UBSan" >&2
+cmake -S "$top" -B "$top/build-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUPPETRY_SANITIZE=ON \
+  -DPUPPETRY_BUILD_BENCH=OFF
+cmake --build "$top/build-asan" --parallel "$(nproc)"
+(cd "$top/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --output-on-failure -j"$(nproc)")
