@@ -33,29 +33,46 @@ void append_vec(std::string& out, const Vec3& v) {
   }
 }
 
+// Writes the hierarchy depth first with an explicit stack: a chain thousands deep must not overflow.
 struct Writer {
   const Skeleton& skel;
   std::string out;
   std::vector<int> order;  // joints in the order their channels are written
 
-  void joint(int j, int depth) {
-    const Joint& joint = skel.joints[j];
-    const std::string indent(depth, '\t');
-    out += indent + (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + "\n" + indent + "{\n";
-    out += indent + "\tOFFSET";
-    append_vec(out, joint.offset);
-    out += "\n" + indent + "\tCHANNELS " + std::to_string(joint.channels.size());
-    for (Channel c : joint.channels) out += std::string(" ") + channel_name(c);
-    out += "\n";
-    order.push_back(j);
-    for (int c : skel.children(j)) this->joint(c, depth + 1);
-    for (const EndSite& e : skel.end_sites) {
-      if (e.parent != j) continue;
-      out += indent + "\tEnd Site\n" + indent + "\t{\n" + indent + "\t\tOFFSET";
-      append_vec(out, e.offset);
-      out += "\n" + indent + "\t}\n";
+  void hierarchy() {
+    std::vector<std::vector<int>> children(skel.joints.size()), sites(skel.joints.size());
+    for (int j = 1; j < skel.joint_count(); ++j) children[skel.joints[j].parent].push_back(j);
+    for (size_t e = 0; e < skel.end_sites.size(); ++e) sites[skel.end_sites[e].parent].push_back(static_cast<int>(e));
+    struct Step {
+      int joint, depth;
+      bool closing;
+    };
+    std::vector<Step> stack = {{0, 0, false}};
+    while (!stack.empty()) {
+      const Step step = stack.back();
+      stack.pop_back();
+      const std::string indent(step.depth, '\t');
+      if (step.closing) {
+        for (int e : sites[step.joint]) {
+          out += indent + "\tEnd Site\n" + indent + "\t{\n" + indent + "\t\tOFFSET";
+          append_vec(out, skel.end_sites[e].offset);
+          out += "\n" + indent + "\t}\n";
+        }
+        out += indent + "}\n";
+        continue;
+      }
+      const Joint& joint = skel.joints[step.joint];
+      out += indent + (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + "\n" + indent + "{\n";
+      out += indent + "\tOFFSET";
+      append_vec(out, joint.offset);
+      out += "\n" + indent + "\tCHANNELS " + std::to_string(joint.channels.size());
+      for (Channel c : joint.channels) out += std::string(" ") + channel_name(c);
+      out += "\n";
+      order.push_back(step.joint);
+      stack.push_back({step.joint, step.depth, true});
+      const std::vector<int>& kids = children[step.joint];
+      for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back({*it, step.depth + 1, false});
     }
-    out += indent + "}\n";
   }
 };
 
@@ -83,7 +100,7 @@ std::string format_bvh(const Motion& m) {
   Writer w{m.skeleton, {}, {}};
   w.out.reserve(static_cast<size_t>(m.frame_count()) * m.skeleton.total_channels() * 10 + 4096);
   w.out += "HIERARCHY\n";
-  w.joint(0, 0);
+  w.hierarchy();
   w.out += "MOTION\nFrames: " + std::to_string(m.frame_count()) + "\nFrame Time: ";
   char buf[32];
   w.out.append(buf, std::to_chars(buf, buf + sizeof buf, m.frame_time_s).ptr);  // shortest exact form
