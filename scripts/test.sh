@@ -6,6 +6,12 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/setup.sh" "$top/build"
 (cd "$top/build" && ctest --output-on-failure -j"$(nproc)")
 
+echo "== install, then build a consumer with find_package(puppetry)" >&2
+cmake --install "$top/build" --prefix "$top/build/stage" >/dev/null
+cmake -S "$top/tests/install" -B "$top/build/install-check" -G Ninja -DCMAKE_PREFIX_PATH="$top/build/stage" >/dev/null
+cmake --build "$top/build/install-check"
+"$top/build/install-check/install_check"
+
 echo "== tests under AddressSanitizer + UBSan" >&2
 cmake -S "$top" -B "$top/build-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUPPETRY_SANITIZE=ON \
   -DPUPPETRY_BUILD_BENCH=OFF

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.20)
+project(puppetry_install_check CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(puppetry REQUIRED)
+add_executable(install_check main.cpp)
+target_link_libraries(install_check PRIVATE puppetry::motion)
