@@ -47,15 +47,7 @@ ContactLabels label_contacts(const Motion& m, const Roles& roles, const ContactO
   const int F = out.frames;
   const double dt = m.frame_time_s;
   const int half = std::max(1, static_cast<int>(std::lround(0.025 / dt)));  // ±25 ms speed window
-  std::vector<double> floor_of_frame(F);
-  for (int f = 0; f < F; ++f) {
-    double y = poses.position(f, 0).y();
-    for (int i = 0; i < poses.points(); ++i) y = std::min(y, poses.position(f, i).y());
-    floor_of_frame[f] = y;
-  }
-  std::vector<double> sorted = floor_of_frame;
-  std::sort(sorted.begin(), sorted.end());
-  const double floor_y = sorted[static_cast<size_t>(0.05 * (F - 1))];
+  const double floor_y = floor_height(poses);
   const double rest_scale = 0.25 * rest_height(m.skeleton);
   const int J = m.joint_count();
   for (size_t i = 0; i < out.feet.size(); ++i) {

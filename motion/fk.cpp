@@ -1,5 +1,7 @@
 #include "motion/fk.h"
 
+#include <algorithm>
+
 #include "motion/error.h"
 
 namespace puppetry::motion {
@@ -37,6 +39,19 @@ Poses forward_kinematics(const Motion& motion, Space space) {
   Poses out;
   forward_kinematics(motion, space, out);
   return out;
+}
+
+double floor_height(const Poses& poses) {
+  if (poses.frames == 0) return 0;
+  std::vector<double> lowest(poses.frames);
+  for (int f = 0; f < poses.frames; ++f) {
+    double y = poses.position(f, 0).y();
+    for (int i = 0; i < poses.points(); ++i) y = std::min(y, poses.position(f, i).y());
+    lowest[f] = y;
+  }
+  const size_t k = static_cast<size_t>(0.05 * (lowest.size() - 1));
+  std::nth_element(lowest.begin(), lowest.begin() + static_cast<long>(k), lowest.end());
+  return lowest[k];
 }
 
 std::vector<DualQuat> to_root_dual_quats(const Motion& motion) {

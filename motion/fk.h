@@ -26,6 +26,10 @@ Poses forward_kinematics(const Motion& motion, Space space = Space::World);
 // Same, reusing the buffers of `out` (no allocation once sized).
 void forward_kinematics(const Motion& motion, Space space, Poses& out);
 
+// Height (y) of the floor the motion stands on: the 5th percentile of each frame's lowest point,
+// so a jump or one odd frame (CMU's synthetic T-pose) does not move it. 0 for an empty motion.
+double floor_height(const Poses& poses);
+
 // Root-space dual quaternion of every joint per frame, [frame * joints + joint]: its global
 // rotation and its position relative to the root. Signs are unrolled over time per joint.
 std::vector<DualQuat> to_root_dual_quats(const Motion& motion);

@@ -193,18 +193,7 @@ Motion normalise(const Motion& m, const NormaliseOptions& options, NormaliseRepo
   if (r.up.axis != 1 || r.up.sign != 1) out = change_basis(out, to_y_up(r.up));
   r.height_m = rest_height(out.skeleton);
   if (options.to_floor && out.frame_count() > 0) {
-    // The floor is where the lowest point sits in most frames (5th percentile of per-frame minima),
-    // so a jump or one odd frame (CMU's synthetic T-pose) does not move it.
-    const Poses poses = forward_kinematics(out);
-    std::vector<double> lowest(poses.frames);
-    for (int f = 0; f < poses.frames; ++f) {
-      double y = poses.position(f, 0).y();
-      for (int i = 0; i < poses.points(); ++i) y = std::min(y, poses.position(f, i).y());
-      lowest[f] = y;
-    }
-    const size_t k = static_cast<size_t>(0.05 * (lowest.size() - 1));
-    std::nth_element(lowest.begin(), lowest.begin() + static_cast<long>(k), lowest.end());
-    r.ground_offset_m = -lowest[k];
+    r.ground_offset_m = -floor_height(forward_kinematics(out));
     out = translate(out, Vec3(0, r.ground_offset_m, 0));
   }
   if (report) *report = r;

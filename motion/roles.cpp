@@ -184,13 +184,7 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
 
   // Per-effector heights over the clip decide what reaches the ground.
   const Poses poses = forward_kinematics(m);
-  std::vector<double> frame_min(poses.frames);
-  for (int f = 0; f < poses.frames; ++f) {
-    double lowest = poses.position(f, 0).y();
-    for (int i = 0; i < poses.points(); ++i) lowest = std::min(lowest, poses.position(f, i).y());
-    frame_min[f] = lowest;
-  }
-  const double floor_y = percentile(frame_min, 0.05);
+  const double floor_y = floor_height(poses);
   std::vector<double> root_h(poses.frames);
   for (int f = 0; f < poses.frames; ++f) root_h[f] = poses.position(f, 0).y() - floor_y;
   const double body_h = std::max(percentile(root_h, 0.5), 0.3 * size);
