@@ -87,7 +87,9 @@ TEST(RolesShared, SpiderLegsSplitFrontAndBack) {
   for (const Effector& e : r.effectors) {
     fore += e.role == Role::Forelimb;
     hind += e.role == Role::Hindlimb;
-    if (e.foot) EXPECT_NE(e.side, Side::Center);
+    if (e.foot) {
+      EXPECT_NE(e.side, Side::Center);
+    }
   }
   EXPECT_EQ(fore, 4);
   EXPECT_EQ(hind, 4);
