@@ -29,13 +29,11 @@ std::string channel_layout(const Joint& j) {
   return s.empty() ? "none" : s;
 }
 
-json describe(const std::string& input, const InfoOptions& o) {
+json describe(const std::string& input, const InfoOptions& o, const RoleOverrides* overrides) {
   const Motion raw = load_input(input);
   NormaliseReport report;
   const Motion m = normalise(raw, o.frame.normalise_options(), &report);
-  std::unique_ptr<RoleOverrides> overrides;
-  if (!o.roles_file.empty()) overrides = std::make_unique<RoleOverrides>(RoleOverrides::read(o.roles_file));
-  const Roles roles = detect_roles(m, overrides.get());
+  const Roles roles = detect_roles(m, overrides);
   const ContactLabels contacts = label_contacts(m, roles);
   const Skeleton& skel = m.skeleton;
 
@@ -109,9 +107,11 @@ Runner add_info_command(CLI::App& app) {
   cmd->add_option("--roles", o->roles_file, "TOML file correcting the detected roles (see README)")->check(CLI::ExistingFile);
   cmd->add_flag("--json", o->as_json, "Print a JSON array, one object per file");
   return [o] {
+    std::unique_ptr<RoleOverrides> overrides;
+    if (!o->roles_file.empty()) overrides = std::make_unique<RoleOverrides>(RoleOverrides::read(o->roles_file));
     json all = json::array();
     for (const std::string& input : o->inputs) {
-      const json j = describe(input, *o);
+      const json j = describe(input, *o, overrides.get());
       if (o->as_json) all.push_back(j);
       else print_text(j);
     }

@@ -5,6 +5,7 @@
 
 #include "motion/fk.h"
 #include "motion/normalise.h"
+#include "motion/stats.h"
 
 namespace puppetry::motion {
 
@@ -60,16 +61,12 @@ ContactLabels label_contacts(const Motion& m, const Roles& roles, const ContactO
     // A foot touches down wherever its sole does: the effector, its end sites (toe tips, paws) and a
     // short segment above it (the ankle of a toe joint). Each point has its own ground level.
     std::vector<int> points = {joint};
-    for (size_t e = 0; e < m.skeleton.end_sites.size(); ++e)
-      if (m.skeleton.end_sites[e].parent == joint) points.push_back(J + static_cast<int>(e));
+    for (int e : m.skeleton.end_sites_of(joint)) points.push_back(J + e);
     if (joint > 0 && m.skeleton.bone_length(joint) < 0.3 * leg) points.push_back(m.skeleton.joints[joint].parent);
     for (int point : points) {
       std::vector<double> h(F);
       for (int f = 0; f < F; ++f) h[f] = poses.position(f, point).y();
-      std::vector<double> hs = h;
-      const size_t k = static_cast<size_t>(0.05 * (F - 1));
-      std::nth_element(hs.begin(), hs.begin() + static_cast<long>(k), hs.end());
-      const double ground = std::min(hs[k], floor_y + 0.1 * leg);  // unless it never nears the floor
+      const double ground = std::min(percentile(h, 0.05), floor_y + 0.1 * leg);  // unless it never nears the floor
       bool on = false;
       for (int f = 0; f < F; ++f) {
         const int a = std::max(0, f - half), b = std::min(F - 1, f + half);

@@ -1,8 +1,10 @@
 #include "motion/fk.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "motion/error.h"
+#include "motion/stats.h"
 
 namespace puppetry::motion {
 
@@ -49,9 +51,7 @@ double floor_height(const Poses& poses) {
     for (int i = 0; i < poses.points(); ++i) y = std::min(y, poses.position(f, i).y());
     lowest[f] = y;
   }
-  const size_t k = static_cast<size_t>(0.05 * (lowest.size() - 1));
-  std::nth_element(lowest.begin(), lowest.begin() + static_cast<long>(k), lowest.end());
-  return lowest[k];
+  return percentile(std::move(lowest), 0.05);
 }
 
 std::vector<DualQuat> to_root_dual_quats(const Motion& motion) {

@@ -67,17 +67,9 @@ Mat3 to_y_up(const UpAxis& up) {
 
 // Tips of limbs whose names say leg (feet, toes, paws …) or, with `with_hands`, hand or arm.
 std::vector<int> limb_tips(const Skeleton& skel, bool with_hands) {
-  std::vector<int> child_count(skel.joint_count(), 0);
-  for (const Joint& j : skel.joints)
-    if (j.parent >= 0) ++child_count[j.parent];
   std::vector<int> out;
   for (int leaf : skel.leaves()) {
-    std::vector<std::string> names;
-    for (int j = leaf; j > 0; j = skel.joints[j].parent) {
-      names.push_back(skel.joints[j].name);
-      if (child_count[skel.joints[j].parent] > 1) break;
-    }
-    const NameGuess g = guess_from_names(names);
+    const NameGuess g = guess_from_names(limb_names(skel, leaf));
     if (g.leg || g.role == Role::Hindlimb || (with_hands && g.role == Role::Forelimb && !g.wing)) out.push_back(leaf);
   }
   return out;
@@ -161,16 +153,15 @@ LengthUnit detect_unit(const Motion& m, const UpAxis& up, std::string* reason) {
   if (looks_like_cmu(skel) && h > 15 && h < 50) return say(LengthUnit::Cmu, "CMU cgspeed joint names");
   // An upright creature with head above hips and legs below is a human: pick the unit giving 1–2.3 m.
   const std::vector<Vec3> rest = skel.rest_positions();
-  const UpAxis u = up;
-  int head = -1;
-  for (int j = 0; j < skel.joint_count(); ++j)
-    if (guess_from_names({skel.joints[j].name}).role == Role::Head && head < 0) head = j;
-  const bool upright = head >= 0 && [&] {
+  int head = 0;
+  while (head < skel.joint_count() && guess_from_names({skel.joints[head].name}).role != Role::Head) ++head;
+  bool upright = false;
+  if (head < skel.joint_count() && !limb_tips(skel, false).empty()) {
     const Vec3 d = rest[head] - rest[0];
-    const double vertical = u.sign * d[u.axis];
+    const double vertical = up.sign * d[up.axis];
     const double horizontal = std::sqrt(std::max(0.0, d.squaredNorm() - vertical * vertical));
-    return vertical > 0 && horizontal < 0.35 * vertical;
-  }() && !limb_tips(skel, false).empty();
+    upright = vertical > 0 && horizontal < 0.35 * vertical;
+  }
   if (upright)
     for (LengthUnit c : {LengthUnit::Centimeter, LengthUnit::Meter, LengthUnit::Inch, LengthUnit::Millimeter, LengthUnit::Cmu})
       if (h * meters_per_unit(c) >= 1.0 && h * meters_per_unit(c) <= 2.3) return say(c, "upright biped, 1-2.3 m tall");

@@ -9,6 +9,7 @@
 
 #include "motion/error.h"
 #include "motion/fk.h"
+#include "motion/stats.h"
 
 namespace puppetry::motion {
 
@@ -26,24 +27,7 @@ const std::set<std::string> kLegWords = {"leg", "legs", "foot", "feet", "toe", "
 const std::set<std::string> kFrontWords = {"front", "fore", "foreleg", "forelimb", "anterior"};
 const std::set<std::string> kHindWords = {"back", "hind", "rear", "hindleg", "hindlimb", "posterior"};
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
-
 int side_rank(Side s) { return s == Side::Left ? 0 : s == Side::Right ? 1 : 2; }
-
-// Names along the chain from a leaf up to (not including) the nearest branching ancestor.
-std::vector<std::string> limb_chain_names(const Skeleton& skel, int leaf, const std::vector<int>& child_count) {
-  std::vector<std::string> names;
-  for (int j = leaf; j > 0; j = skel.joints[j].parent) {
-    names.push_back(skel.joints[j].name);
-    if (child_count[skel.joints[j].parent] > 1) break;
-  }
-  return names;
-}
 
 int lowest_common_ancestor(const Skeleton& skel, int a, int b) {
   std::set<int> up;
@@ -141,16 +125,16 @@ NameGuess guess_from_names(const std::vector<std::string>& names) {
   return g;
 }
 
+std::vector<std::string> limb_names(const Skeleton& skel, int tip) {
+  std::vector<std::string> names;
+  for (int j : skel.limb_chain(tip)) names.push_back(skel.joints[j].name);
+  return names;
+}
+
 double limb_length(const Skeleton& skel, int joint) {
-  std::vector<int> child_count(skel.joint_count(), 0);
-  for (const Joint& j : skel.joints)
-    if (j.parent >= 0) ++child_count[j.parent];
+  const std::vector<int> chain = skel.limb_chain(joint);
   double length = 0;
-  for (int j = joint; j > 0; j = skel.joints[j].parent) {
-    const int p = skel.joints[j].parent;
-    if (p == 0 || child_count[p] > 1) break;  // the bone leaving the body is not part of the limb
-    length += skel.bone_length(j);
-  }
+  for (size_t i = 0; i + 1 < chain.size(); ++i) length += skel.bone_length(chain[i]);  // not the bone leaving the body
   return length;
 }
 
@@ -174,9 +158,6 @@ struct Candidate {
 Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
   const Skeleton& skel = m.skeleton;
   const int J = skel.joint_count();
-  std::vector<int> child_count(J, 0);
-  for (const Joint& j : skel.joints)
-    if (j.parent >= 0) ++child_count[j.parent];
   const std::vector<Vec3> rest = skel.rest_positions();
   Vec3 lo = rest[0], hi = rest[0];
   for (const Vec3& p : rest) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -191,8 +172,7 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
   // Height of a joint's sole: the lower of the joint and its end sites (a paw below a wrist).
   auto low_height = [&](int joint) {
     std::vector<int> points = {joint};
-    for (size_t e = 0; e < skel.end_sites.size(); ++e)
-      if (skel.end_sites[e].parent == joint) points.push_back(J + static_cast<int>(e));
+    for (int e : skel.end_sites_of(joint)) points.push_back(J + e);
     std::vector<double> h(poses.frames);
     for (int f = 0; f < poses.frames; ++f) {
       h[f] = 1e300;
@@ -208,7 +188,7 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
     if (leaf == 0) continue;
     Candidate c;
     c.leaves = {leaf};
-    c.guess = guess_from_names(limb_chain_names(skel, leaf, child_count));
+    c.guess = guess_from_names(limb_names(skel, leaf));
     if (!c.guess.role && !c.guess.leg) {  // the names say nothing: low leaves are legs
       c.reason = "geometry";
       if (reaches_ground(leaf)) c.guess.leg = true;
@@ -221,8 +201,7 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
     double e = 0;
     for (int l : leaves) {
       e = std::max(e, (rest[l] - rest[anc]).norm());
-      const int site = skel.end_site_of(l);
-      if (site >= 0) e = std::max(e, (rest[J + site] - rest[anc]).norm());
+      for (int site : skel.end_sites_of(l)) e = std::max(e, (rest[J + site] - rest[anc]).norm());
     }
     return e;
   };
@@ -304,12 +283,14 @@ Roles detect_roles(const Motion& m, const RoleOverrides* overrides) {
   }
   // 4. A user's file has the last word.
   if (overrides) {
-    if (!overrides->effector_names.empty()) {
+    if (!overrides->effectors.empty()) {
       roles.effectors.clear();
-      for (size_t i = 0; i < overrides->effector_names.size(); ++i) {
-        Effector e = overrides->effectors[i];
-        e.joint = skel.find(overrides->effector_names[i]);
-        if (e.joint < 0) throw Error("roles override: no joint named '" + overrides->effector_names[i] + "'");
+      for (const RoleOverrides::Entry& entry : overrides->effectors) {
+        Effector e;
+        e.role = entry.role;
+        e.side = entry.side;
+        e.joint = skel.find(entry.joint);
+        if (e.joint < 0) throw Error("roles override: no joint named '" + entry.joint + "'");
         e.foot = e.role == Role::Hindlimb || (e.role == Role::Forelimb && reaches_ground(e.joint));
         e.reason = "override";
         roles.effectors.push_back(e);
@@ -362,8 +343,9 @@ RoleOverrides RoleOverrides::read(const std::string& path) {
   }
   if (const toml::table* effectors = table["effectors"].as_table()) {
     for (const auto& [key, node] : *effectors) {
-      Effector e;
-      const std::string name(key.str());
+      RoleOverrides::Entry e;
+      e.joint = std::string(key.str());
+      const std::string& name = e.joint;
       try {
         if (node.is_string()) {
           e.role = parse_role(node.as_string()->get());
@@ -377,7 +359,6 @@ RoleOverrides RoleOverrides::read(const std::string& path) {
         throw Error(path + ":" + std::to_string(node.source().begin.line) + ": effectors." + name + ": " + err.what());
       }
       if (e.side == Side::Center) e.side = guess_from_names({name}).side;
-      out.effector_names.push_back(name);
       out.effectors.push_back(e);
     }
   } else if (table.get("effectors")) {

@@ -37,8 +37,12 @@ struct Roles {
 //   Head = "head"
 //   LeftHand = { role = "forelimb", side = "left" }
 struct RoleOverrides {
-  std::vector<Effector> effectors;  // joint resolved against a skeleton by name when applied
-  std::vector<std::string> effector_names;
+  struct Entry {
+    std::string joint;  // resolved against the skeleton when applied
+    Role role = Role::Other;
+    Side side = Side::Center;
+  };
+  std::vector<Entry> effectors;
   std::optional<std::vector<std::string>> feet;
   static RoleOverrides read(const std::string& path);  // throws Error naming the file and key
 };
@@ -51,6 +55,8 @@ struct NameGuess {
   bool wing = false;         // a wing is a forelimb that never bears weight
 };
 NameGuess guess_from_names(const std::vector<std::string>& names);
+// Names of the joints of the limb ending at `tip` (Skeleton::limb_chain), tip first.
+std::vector<std::string> limb_names(const Skeleton& skeleton, int tip);
 // Splits a joint name into lower-case words: "LHipJoint" → l, hip, joint; "DEF-f_index.03.L" → def, f, index, 03, l.
 std::vector<std::string> name_words(const std::string& name);
 

@@ -10,8 +10,8 @@ constexpr double kThigh = 0.45, kShin = 0.43, kAnkle = 0.08, kPelvis = 0.90;
 
 Skeleton walker_skeleton() {
   const std::vector<Channel> rot = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
-  std::vector<Channel> root = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
-  root.insert(root.end(), rot.begin(), rot.end());
+  const std::vector<Channel> root = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
+                                     Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
   Skeleton s;
   auto add = [&](const char* name, int parent, Vec3 offset) {
     s.joints.push_back({name, parent, offset, parent < 0 ? root : rot});
@@ -54,10 +54,12 @@ Motion sample_walk(const SampleWalkOptions& o) {
   Motion m = rest_motion(skel, frames, 1 / o.fps);
   const double stride_m = o.speed_m_s / o.stride_hz;
   const int left_up = skel.find("LeftUpLeg"), right_up = skel.find("RightUpLeg");
+  const int left_arm = skel.find("LeftArm"), right_arm = skel.find("RightArm");
+  const int chest = skel.find("Chest"), neck = skel.find("Neck");
   for (int f = 0; f < frames; ++f) {
     const double t = f / o.fps;
     const double cycle = o.stride_hz * t;
-    const double pelvis_y = kPelvis - 0.015 + 0.015 * std::cos(4 * kPi * cycle);  // lowest at mid-stance… twice a stride
+    const double pelvis_y = kPelvis - 0.015 + 0.015 * std::cos(4 * kPi * cycle);  // bobs twice per stride
     m.translation(f, 0) = Vec3(0, pelvis_y, o.speed_m_s * t);
     for (int side = 0; side < 2; ++side) {
       const double offset = side == 0 ? 0.0 : 0.5;
@@ -84,14 +86,14 @@ Motion sample_walk(const SampleWalkOptions& o) {
       m.rotation(f, up + 1) = from_angle_axis(knee, Vec3::UnitX());
       m.rotation(f, up + 2) = from_angle_axis(-(thigh + knee), Vec3::UnitX());  // foot stays level
       // The arm on this side swings with the opposite leg.
-      const int arm = skel.find(side == 0 ? "LeftArm" : "RightArm");
+      const int arm = side == 0 ? left_arm : right_arm;
       m.rotation(f, arm) = from_angle_axis(0.35 * std::sin(2 * kPi * (phase + 0.5 - o.duty_factor / 2)), Vec3::UnitX());
       m.rotation(f, arm + 1) = from_angle_axis(-0.25, Vec3::UnitX());
     }
     const double sway = 0.04 * std::sin(2 * kPi * cycle);
     m.rotation(f, 0) = from_angle_axis(sway, Vec3::UnitY());
-    m.rotation(f, skel.find("Chest")) = from_angle_axis(-2 * sway, Vec3::UnitY());
-    m.rotation(f, skel.find("Neck")) = from_angle_axis(sway, Vec3::UnitY());  // head keeps looking ahead
+    m.rotation(f, chest) = from_angle_axis(-2 * sway, Vec3::UnitY());
+    m.rotation(f, neck) = from_angle_axis(sway, Vec3::UnitY());  // head keeps looking ahead
   }
   return m;
 }

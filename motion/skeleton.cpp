@@ -61,13 +61,35 @@ std::vector<int> Skeleton::chain(int from, int ancestor) const {
   return {};
 }
 
-std::vector<int> Skeleton::leaves() const {
-  std::vector<bool> has_child(joints.size(), false);
+std::vector<int> Skeleton::child_counts() const {
+  std::vector<int> count(joints.size(), 0);
   for (const Joint& j : joints)
-    if (j.parent >= 0) has_child[j.parent] = true;
+    if (j.parent >= 0) ++count[j.parent];
+  return count;
+}
+
+std::vector<int> Skeleton::leaves() const {
+  const std::vector<int> count = child_counts();
   std::vector<int> out;
   for (int j = 0; j < joint_count(); ++j)
-    if (!has_child[j]) out.push_back(j);
+    if (count[j] == 0) out.push_back(j);
+  return out;
+}
+
+std::vector<int> Skeleton::limb_chain(int tip) const {
+  const std::vector<int> count = child_counts();
+  std::vector<int> out;
+  for (int j = tip; j > 0; j = joints[j].parent) {
+    out.push_back(j);
+    if (count[joints[j].parent] > 1) break;
+  }
+  return out;
+}
+
+std::vector<int> Skeleton::end_sites_of(int joint) const {
+  std::vector<int> out;
+  for (size_t e = 0; e < end_sites.size(); ++e)
+    if (end_sites[e].parent == joint) out.push_back(static_cast<int>(e));
   return out;
 }
 

@@ -37,8 +37,15 @@ struct Skeleton {
   std::vector<int> chain(int from, int ancestor) const;
   // Leaves of the joint tree (joints without child joints), in joint order.
   std::vector<int> leaves() const;
+  // Number of child joints of every joint.
+  std::vector<int> child_counts() const;
+  // A limb read from its tip: `tip` and its ancestors up to the first one whose parent branches
+  // (or is the root), tip first. The last joint is the one whose bone leaves the body.
+  std::vector<int> limb_chain(int tip) const;
   // Index into end_sites of the first end site of `joint`, or -1.
   int end_site_of(int joint) const;
+  // Indices into end_sites of all end sites of `joint`.
+  std::vector<int> end_sites_of(int joint) const;
   double bone_length(int joint) const { return joints[joint].offset.norm(); }
   int total_channels() const;
   // World positions of all joints then all end sites with every rotation at identity.

@@ -19,7 +19,7 @@ TEST(Fk, AgreesWithIndependentMatrixFkOnEverySharedFile) {
     double worst = 0;
     for (int f = 0; f < poses.frames; ++f)
       for (int i = 0; i < poses.points(); ++i) worst = std::max(worst, (poses.position(f, i) - ref.frames[f][i]).norm());
-    EXPECT_LT(worst, 1e-9 * 1000) << path;  // file units (cm): 1e-8 m
+    EXPECT_LT(worst, 1e-6) << path;  // file units: 1e-8 m for cm, 5.6e-8 m for CMU units
   }
 }
 

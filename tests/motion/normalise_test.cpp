@@ -34,8 +34,9 @@ TEST(NormaliseShared, DetectsUnitAndUpAxisOfEveryFile) {
     EXPECT_GT(lowest[lowest.size() / 50], -0.03);
     EXPECT_GT(lowest[lowest.size() / 2], -0.01);
     // Walking mocap keeps a foot down: its typical lowest point is the floor itself.
-    if (path.find("cmu-cgspeed-mb/0") != std::string::npos || path.find("D1_047z") != std::string::npos)
+    if (path.find("cmu-cgspeed-mb/0") != std::string::npos || path.find("D1_047z") != std::string::npos) {
       EXPECT_LT(lowest[lowest.size() / 2], 0.06);
+    }
   }
 }
 
@@ -58,7 +59,7 @@ TEST(Normalise, UndoesZUpMillimetres) {
   const Motion back = normalise(file, {}, &r);
   EXPECT_EQ(r.up.name(), "+Z") << r.up_reason;
   EXPECT_EQ(r.unit, LengthUnit::Millimeter) << r.unit_reason;
-  EXPECT_NEAR(r.ground_offset_m, -0.3 - 0.0, 0.05);
+  EXPECT_NEAR(r.ground_offset_m, -0.3, 0.05);  // the 300 mm lift, undone
   const Poses a = forward_kinematics(normalise(m)), b = forward_kinematics(back);
   for (size_t i = 0; i < a.positions.size(); ++i) EXPECT_LT((a.positions[i] - b.positions[i]).norm(), 1e-9);
 }

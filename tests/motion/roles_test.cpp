@@ -61,7 +61,9 @@ TEST(RolesShared, FeetHeadTailAndHandsOfEveryCreature) {
     }
     EXPECT_EQ(feet, ex->feet);
     EXPECT_EQ(hands, ex->hands);
-    if (!ex->head.empty()) EXPECT_EQ(head, ex->head);
+    if (!ex->head.empty()) {
+      EXPECT_EQ(head, ex->head);
+    }
     EXPECT_EQ(tail, ex->tail);
     ++checked;
   }
