@@ -6,6 +6,7 @@
 
 #include "motion/motion.h"
 #include "motion/normalise.h"
+#include "motion/roles.h"
 
 namespace puppetry::app {
 
@@ -16,6 +17,13 @@ constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
 using Runner = std::function<int()>;
 Runner add_info_command(CLI::App& app);
 Runner add_convert_command(CLI::App& app);
+Runner add_creature_command(CLI::App& app);
+Runner add_gait_command(CLI::App& app);
+Runner add_pairs_command(CLI::App& app);
+Runner add_strip_command(CLI::App& app);
+
+// Writes a stick-figure strip (SVG) of a canonical motion with its contact labels.
+void write_strip(const std::string& path, const motion::Motion& motion, const motion::Roles& roles, const std::string& title);
 
 // Loads a BVH file, or a built-in sample named "builtin:walk".
 motion::Motion load_input(const std::string& spec);

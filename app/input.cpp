@@ -1,19 +1,33 @@
 #include "motion/bvh.h"
 #include "motion/error.h"
-#include "motion/sample.h"
+#include "models/creature.h"
+#include "models/gait.h"
 #include "commands.h"
 
 namespace puppetry::app {
 
 motion::Motion load_input(const std::string& spec) {
   if (spec.rfind("builtin:", 0) == 0) {
-    if (spec == "builtin:walk") return motion::sample_walk();
-    throw motion::Error("unknown built-in motion '" + spec + "' (" + builtin_help() + ")");
+    // builtin:CREATURE-GAIT, 6 s of a procedural gait; builtin:walk is the human walk.
+    const std::string name = spec == "builtin:walk" ? "human-walk" : spec.substr(8);
+    const size_t dash = name.find('-');
+    if (dash == std::string::npos) throw motion::Error("unknown built-in motion '" + spec + "' (" + builtin_help() + ")");
+    models::GaitOptions o;
+    o.gait = name.substr(dash + 1);
+    o.seconds = 6;
+    try {
+      return models::generate_gait(models::load_creature(name.substr(0, dash)), o).motion;
+    } catch (const motion::Error& e) {
+      throw motion::Error(spec + ": " + e.what());
+    }
   }
   return motion::read_bvh(spec);
 }
 
-std::string builtin_help() { return "built-in: builtin:walk, a 1.7 m biped walking for 4 s"; }
+std::string builtin_help() {
+  return "built-in: builtin:CREATURE-GAIT, 6 s of a procedural gait, e.g. builtin:human-walk, builtin:dog-trot, "
+         "builtin:hexapod-tripod (builtin:walk = builtin:human-walk)";
+}
 
 void FrameOptions::add_to(CLI::App& command) {
   command.add_option("--unit", unit, "Length unit of the file: m, cm, mm, inch, cmu (default: detected)");

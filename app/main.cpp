@@ -12,6 +12,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "puppetry 0.1.0");
   const Runner info = add_info_command(app);
   const Runner convert = add_convert_command(app);
+  const Runner creature = add_creature_command(app);
+  const Runner gait = add_gait_command(app);
+  const Runner pairs = add_pairs_command(app);
+  const Runner strip = add_strip_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -21,6 +25,10 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("info")) return info();
     if (app.got_subcommand("convert")) return convert();
+    if (app.got_subcommand("creature")) return creature();
+    if (app.got_subcommand("gait")) return gait();
+    if (app.got_subcommand("pairs")) return pairs();
+    if (app.got_subcommand("strip")) return strip();
   } catch (const puppetry::motion::Error& e) {
     std::fprintf(stderr, "puppetry: %s\n", e.what());
     return kExitBadInput;

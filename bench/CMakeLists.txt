@@ -1,4 +1,4 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_motion bench_motion.cpp)
-target_link_libraries(bench_motion PRIVATE puppetry::motion benchmark::benchmark)
+target_link_libraries(bench_motion PRIVATE puppetry::motion puppetry::models benchmark::benchmark)
 target_compile_definitions(bench_motion PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,7 +8,8 @@
 #include "motion/bvh.h"
 #include "motion/file_io.h"
 #include "motion/fk.h"
-#include "motion/sample.h"
+#include "models/creature.h"
+#include "models/gait.h"
 
 using namespace puppetry::motion;
 
@@ -25,9 +26,9 @@ std::string data_file(const std::string& rel) {
 std::string bvh_text(const std::string& rel) {
   const std::string path = data_file(rel);
   if (!path.empty()) return read_file(path);
-  SampleWalkOptions o;
+  puppetry::models::GaitOptions o;
   o.seconds = 60;
-  return format_bvh(sample_walk(o));
+  return format_bvh(puppetry::models::generate_gait(puppetry::models::load_creature("human"), o).motion);
 }
 
 void parse(benchmark::State& state, const std::string& rel) {

@@ -47,7 +47,7 @@ ContactLabels label_contacts(const Motion& m, const Roles& roles, const ContactO
   const Poses poses = forward_kinematics(m);
   const int F = out.frames;
   const double dt = m.frame_time_s;
-  const int half = std::max(1, static_cast<int>(std::lround(0.025 / dt)));  // ±25 ms speed window
+  const int half = std::max(1, static_cast<int>(std::lround(0.008 / dt)));  // ~8 ms speed windows
   const double floor_y = floor_height(poses);
   const double rest_scale = 0.25 * rest_height(m.skeleton);
   const int J = m.joint_count();
@@ -69,10 +69,16 @@ ContactLabels label_contacts(const Motion& m, const Roles& roles, const ContactO
       const double ground = std::min(percentile(h, 0.05), floor_y + 0.1 * leg);  // unless it never nears the floor
       bool on = false;
       for (int f = 0; f < F; ++f) {
+        // The slower of the windows just before and just after: a foot that lands or lifts off
+        // at this frame is still at rest on one side of it.
         const int a = std::max(0, f - half), b = std::min(F - 1, f + half);
-        Vec3 d = poses.position(b, point) - poses.position(a, point);
-        d.y() = 0;
-        const double speed = b > a ? d.norm() / ((b - a) * dt) : 0;
+        auto horizontal_speed = [&](int from, int to) {
+          Vec3 d = poses.position(to, point) - poses.position(from, point);
+          d.y() = 0;
+          return to > from ? d.norm() / ((to - from) * dt) : 1e9;
+        };
+        double speed = std::min(horizontal_speed(a, f), horizontal_speed(f, b));
+        if (speed == 1e9) speed = 0;
         const double height = h[f] - ground;
         on = on ? (height < o.hysteresis * h_on && speed < o.hysteresis * v_on) : (height < h_on && speed < v_on);
         c[f] |= on;

@@ -23,7 +23,8 @@ const std::set<std::string> kHeadWords = {"head", "skull", "neck", "nose", "mout
 const std::set<std::string> kHandWords = {"hand", "finger", "fingers", "thumb", "index", "middle", "ring",
                                           "pinky", "palm", "wrist", "arm", "forearm", "elbow", "wing", "carpal"};
 const std::set<std::string> kLegWords = {"leg", "legs", "foot", "feet", "toe", "toes", "ankle", "paw", "hoof",
-                                         "heel", "shin", "thigh", "knee", "upleg", "calf", "tarsus"};
+                                         "heel", "shin", "thigh", "knee", "upleg", "calf", "tarsus",
+                                         "coxa", "femur", "tibia", "metatarsus"};
 const std::set<std::string> kFrontWords = {"front", "fore", "foreleg", "forelimb", "anterior"};
 const std::set<std::string> kHindWords = {"back", "hind", "rear", "hindleg", "hindlimb", "posterior"};
 
@@ -118,6 +119,7 @@ NameGuess guess_from_names(const std::vector<std::string>& names) {
   else if (words.count("tail")) g.role = Role::Tail;
   else if (any(kLegWords) && any(kFrontWords)) g.role = Role::Forelimb, g.leg = true;
   else if (any(kLegWords) && any(kHindWords)) g.role = Role::Hindlimb, g.leg = true;
+  else if (any(kLegWords) && words.count("middle")) g.leg = true;  // an insect's middle leg, not a finger
   else if (any(kHeadWords)) g.role = Role::Head;
   else if (any(kHandWords)) g.role = Role::Forelimb, g.wing = words.count("wing") > 0;
   else if (any(kLegWords)) g.leg = true;  // fore or hind is for geometry to say

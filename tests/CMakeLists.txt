@@ -3,7 +3,7 @@ include(GoogleTest)
 add_executable(motion_tests
   motion/quat_test.cpp motion/bvh_test.cpp motion/bvh_malformed_test.cpp motion/fk_test.cpp motion/edit_test.cpp
   motion/normalise_test.cpp motion/roles_test.cpp motion/contacts_test.cpp)
-target_link_libraries(motion_tests PRIVATE puppetry::motion GTest::gtest_main)
+target_link_libraries(motion_tests PRIVATE puppetry::motion puppetry::models GTest::gtest_main)
 target_compile_definitions(motion_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(motion_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
@@ -14,3 +14,9 @@ target_compile_definitions(cli_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PUPPETRY_BIN="$<TARGET_FILE:puppetry>")
 add_dependencies(cli_tests puppetry)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")
+
+add_executable(models_tests models/gait_test.cpp)
+target_link_libraries(models_tests PRIVATE puppetry::models puppetry::metrics GTest::gtest_main)
+target_compile_definitions(models_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(models_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

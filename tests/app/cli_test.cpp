@@ -52,7 +52,7 @@ double json_number(const std::string& text, const std::string& key) {
 TEST(Cli, InfoOnTheBuiltInSample) {
   const Result r = run("info builtin:walk");
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("21 joints"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("22 joints"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("LeftToe"), std::string::npos);
   EXPECT_NE(r.out.find("duty factor"), std::string::npos);
 }
@@ -94,12 +94,12 @@ TEST(Cli, MalformedCorpusExitsTwoWithFileAndLine) {
 
 TEST(Cli, ConvertEditsAndWritesBvh) {
   const std::string out = tmp("edited.bvh");
-  const Result r = run("convert builtin:walk -o " + out + " --fps 30 --mirror --rotate 90 --crop 10:130 --remove-joints LeftToe,RightToe");
+  const Result r = run("convert builtin:walk -o " + out + " --fps 30 --mirror --rotate 90 --crop 10:130 --remove-joints LeftToeBase,RightToeBase");
   ASSERT_EQ(r.status, 0) << r.err;
   const Result info = run("info --json " + out);
   ASSERT_EQ(info.status, 0) << info.err;
   EXPECT_EQ(json_number(info.out, "frames"), 60);  // 120 frames at 60 fps → 2 s → 60 frames at 30 fps
-  EXPECT_EQ(json_number(info.out, "joints"), 19);
+  EXPECT_EQ(json_number(info.out, "joints"), 20);
   EXPECT_DOUBLE_EQ(json_number(info.out, "fps"), 30);
   fs::remove(out);
 }

@@ -1,12 +1,17 @@
 // Built by scripts/test.sh against an installed Puppetry: proves find_package(puppetry) works.
+#include <metrics/gait_timing.h>
+#include <models/creature.h>
+#include <models/gait.h>
 #include <motion/bvh.h>
-#include <motion/sample.h>
 
 #include <cstdio>
 
 int main() {
-  const puppetry::motion::Motion m = puppetry::motion::sample_walk();
+  puppetry::models::GaitOptions o;
+  o.gait = "trot";
+  o.seconds = 2;
+  const puppetry::motion::Motion m = puppetry::models::generate_gait(puppetry::models::load_creature("dog"), o).motion;
   const puppetry::motion::Motion back = puppetry::motion::parse_bvh(puppetry::motion::format_bvh(m));
-  std::printf("installed puppetry::motion: %d frames round-tripped\n", back.frame_count());
+  std::printf("installed puppetry: a %d-frame dog trot round-tripped\n", back.frame_count());
   return back.frame_count() == m.frame_count() ? 0 : 1;
 }

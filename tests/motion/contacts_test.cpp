@@ -5,7 +5,7 @@
 #include "motion/contacts.h"
 #include "motion/fk.h"
 #include "motion/normalise.h"
-#include "motion/sample.h"
+#include "../fixtures.h"
 
 using namespace puppetry::motion;
 
@@ -31,11 +31,11 @@ ContactLabels labels_of(const std::string& rel, Motion* out = nullptr) {
 
 }  // namespace
 
-TEST(Contacts, SampleWalkHasTheDutyFactorItWasMadeWith) {
-  const Motion m = sample_walk();
+TEST(Contacts, BuiltinWalkHasTheDutyFactorItWasMadeWith) {
+  const Motion m = puppetry::test::human_walk();
   const ContactLabels c = label_contacts(m, detect_roles(m));
   ASSERT_EQ(c.feet.size(), 2u);
-  for (int i = 0; i < 2; ++i) EXPECT_NEAR(c.duty_factor(i), 0.6, 0.1);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(c.duty_factor(i), 0.62, 0.05);  // the human walk's duty factor
   const std::vector<int> seq = onset_sequence(c);
   for (size_t k = 1; k < seq.size(); ++k) EXPECT_NE(seq[k], seq[k - 1]);
 }

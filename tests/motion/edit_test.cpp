@@ -5,7 +5,7 @@
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/fk.h"
-#include "motion/sample.h"
+#include "../fixtures.h"
 
 using namespace puppetry::motion;
 
@@ -34,7 +34,7 @@ TEST(Edit, MirrorMapFindsEveryNamingConvention) {
 }
 
 TEST(Edit, MirrorReflectsWorldPositionsOntoPartners) {
-  const Motion m = sample_walk();  // a symmetric skeleton: mirroring is exact
+  const Motion m = puppetry::test::human_walk();  // a symmetric skeleton: mirroring is exact
   const std::vector<int> map = mirror_map_from_names(m.skeleton);
   const int axis = lateral_axis(m.skeleton, map);
   ASSERT_EQ(axis, 0);
@@ -50,7 +50,7 @@ TEST(Edit, MirrorReflectsWorldPositionsOntoPartners) {
 }
 
 TEST(Edit, RotateTranslateCropConcatenateReverse) {
-  const Motion m = sample_walk();
+  const Motion m = puppetry::test::human_walk();
   const Poses a = forward_kinematics(m);
   const Poses rot = forward_kinematics(rotate_about_up(m, kPi / 2));
   const Vec3 p = a.position(10, 3), q = rot.position(10, 3);
@@ -71,7 +71,7 @@ TEST(Edit, RotateTranslateCropConcatenateReverse) {
 }
 
 TEST(Edit, ResampleKeepsDurationAndHitsOriginalSamples) {
-  const Motion m = sample_walk();  // 60 fps, 240 frames
+  const Motion m = puppetry::test::human_walk();  // 60 fps, 240 frames
   const Motion half = resample(m, 30);
   EXPECT_EQ(half.frame_count(), 120);
   EXPECT_DOUBLE_EQ(half.fps(), 30);
@@ -110,7 +110,7 @@ TEST(Edit, RemoveJointsKeepsKeptJointsWorldPoses) {
 }
 
 TEST(Edit, RescaleAndChangeBasisTransformEveryPoint) {
-  const Motion m = sample_walk();
+  const Motion m = puppetry::test::human_walk();
   const Poses a = forward_kinematics(m);
   const Poses s = forward_kinematics(rescale(m, 100));
   EXPECT_LT((s.position(33, 9) - 100 * a.position(33, 9)).norm(), 1e-9);

@@ -4,7 +4,7 @@
 #include "../test_data.h"
 #include "motion/bvh.h"
 #include "motion/fk.h"
-#include "motion/sample.h"
+#include "../fixtures.h"
 
 using namespace puppetry::motion;
 
@@ -24,7 +24,7 @@ TEST(Fk, AgreesWithIndependentMatrixFkOnEverySharedFile) {
 }
 
 TEST(Fk, RootRelativeRemovesOnlyTheRootTranslation) {
-  const Motion m = sample_walk();
+  const Motion m = puppetry::test::human_walk();
   const Poses world = forward_kinematics(m), rel = forward_kinematics(m, Space::RootRelative);
   for (int f = 0; f < m.frame_count(); f += 17)
     for (int i = 0; i < world.points(); ++i)
@@ -32,7 +32,7 @@ TEST(Fk, RootRelativeRemovesOnlyTheRootTranslation) {
 }
 
 TEST(Fk, RootDualQuaternionsRoundTripToTheSameMotion) {
-  const Motion m = sample_walk();
+  const Motion m = puppetry::test::human_walk();
   const std::vector<DualQuat> dq = to_root_dual_quats(m);
   ASSERT_EQ(dq.size(), m.rotations.size());
   std::vector<Vec3> root(m.frame_count());

@@ -6,7 +6,7 @@
 #include "motion/edit.h"
 #include "motion/fk.h"
 #include "motion/normalise.h"
-#include "motion/sample.h"
+#include "../fixtures.h"
 
 using namespace puppetry::motion;
 
@@ -51,7 +51,7 @@ TEST(NormaliseShared, HumansComeOutHumanSized) {
 }
 
 TEST(Normalise, UndoesZUpMillimetres) {
-  const Motion m = sample_walk();  // meters, Y-up
+  const Motion m = puppetry::test::human_walk();  // meters, Y-up
   // Make a Z-up file in millimetres: rotate +Y onto +Z, scale ×1000, lift 0.3 m.
   const Mat3 y_to_z = to_matrix(from_to(Vec3::UnitY(), Vec3::UnitZ()));
   const Motion file = translate(rescale(change_basis(m, y_to_z), 1000), Vec3(0, 0, 300));
@@ -69,7 +69,7 @@ TEST(Normalise, GivenOptionsWinAndAreReported) {
   o.unit = LengthUnit::Centimeter;
   o.up = UpAxis::parse("y");
   NormaliseReport r;
-  normalise(sample_walk(), o, &r);
+  normalise(puppetry::test::human_walk(), o, &r);
   EXPECT_FALSE(r.unit_detected);
   EXPECT_EQ(r.unit_reason, "given");
   EXPECT_DOUBLE_EQ(r.scale_factor, 0.01);

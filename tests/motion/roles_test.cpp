@@ -9,7 +9,7 @@
 #include "motion/error.h"
 #include "motion/normalise.h"
 #include "motion/roles.h"
-#include "motion/sample.h"
+#include "../fixtures.h"
 
 using namespace puppetry::motion;
 
@@ -105,23 +105,23 @@ TEST(Roles, NameWordsSplitEveryConvention) {
 }
 
 TEST(Roles, OverrideFileReplacesTheGuess) {
-  const Motion m = sample_walk();
+  const Motion m = puppetry::test::human_walk();
   const std::string path = (std::filesystem::temp_directory_path() / "puppetry_roles_test.toml").string();
   {
     std::ofstream f(path);
-    f << "feet = [\"LeftHand\", \"RightHand\", \"LeftToe\", \"RightToe\"]\n";
+    f << "feet = [\"LeftHand\", \"RightHand\", \"LeftToeBase\", \"RightToeBase\"]\n";
   }
   const RoleOverrides o = RoleOverrides::read(path);
   const Roles r = detect_roles(m, &o);
   EXPECT_EQ(r.feet().size(), 4u);
   {
     std::ofstream f(path);
-    f << "[effectors]\nHead = \"head\"\nLeftToe = { role = \"hindlimb\", side = \"left\" }\n";
+    f << "[effectors]\nHead = \"head\"\nLeftToeBase = { role = \"hindlimb\", side = \"left\" }\n";
   }
   const RoleOverrides o2 = RoleOverrides::read(path);
   const Roles r2 = detect_roles(m, &o2);
   ASSERT_EQ(r2.effectors.size(), 2u);
-  EXPECT_EQ(r2.feet(), std::vector<int>{m.skeleton.find("LeftToe")});
+  EXPECT_EQ(r2.feet(), std::vector<int>{m.skeleton.find("LeftToeBase")});
   {
     std::ofstream f(path);
     f << "[effectors]\nHead = \"nose\"\n";

@@ -1,0 +1,65 @@
+#include "metrics/svg.h"
+
+#include <cstdio>
+
+namespace puppetry::metrics {
+
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string svg_escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+Svg::Svg(double w, double h) : width_(w), height_(h) {}
+
+void Svg::line(double x1, double y1, double x2, double y2, const std::string& stroke, double width) {
+  body_ += "<line x1=\"" + num(x1) + "\" y1=\"" + num(y1) + "\" x2=\"" + num(x2) + "\" y2=\"" + num(y2) + "\" stroke=\"" +
+           stroke + "\" stroke-width=\"" + num(width) + "\" stroke-linecap=\"round\"/>\n";
+}
+
+void Svg::polyline(const std::vector<std::pair<double, double>>& points, const std::string& stroke, double width) {
+  if (points.empty()) return;
+  body_ += "<polyline fill=\"none\" stroke=\"" + stroke + "\" stroke-width=\"" + num(width) + "\" points=\"";
+  for (const auto& [x, y] : points) body_ += num(x) + "," + num(y) + " ";
+  body_ += "\"/>\n";
+}
+
+void Svg::rect(double x, double y, double w, double h, const std::string& fill, double opacity) {
+  body_ += "<rect x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(w) + "\" height=\"" + num(h) + "\" fill=\"" +
+           fill + "\"" + (opacity < 1 ? " fill-opacity=\"" + num(opacity) + "\"" : "") + "/>\n";
+}
+
+void Svg::circle(double x, double y, double r, const std::string& fill) {
+  body_ += "<circle cx=\"" + num(x) + "\" cy=\"" + num(y) + "\" r=\"" + num(r) + "\" fill=\"" + fill + "\"/>\n";
+}
+
+void Svg::text(double x, double y, const std::string& t, double size, const std::string& anchor, const std::string& fill) {
+  body_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-size=\"" + num(size) +
+           "\" font-family=\"sans-serif\" text-anchor=\"" + anchor + "\" fill=\"" + fill + "\">" + svg_escape(t) + "</text>\n";
+}
+
+std::string Svg::str() const {
+  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width_) + "\" height=\"" + num(height_) +
+         "\" viewBox=\"0 0 " + num(width_) + " " + num(height_) + "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" +
+         body_ + "</svg>\n";
+}
+
+}  // namespace puppetry::metrics

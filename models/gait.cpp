@@ -1,0 +1,470 @@
+#include "models/gait.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "models/gait_path.h"
+#include "models/leg_ik.h"
+#include "models/mass.h"
+#include "motion/error.h"
+#include "motion/fk.h"
+
+namespace puppetry::models {
+
+using motion::Error;
+using motion::kPi;
+using motion::Quat;
+
+void GaitOptions::validate() const {
+  auto fail = [](const std::string& field, const std::string& why) { throw Error("gait option " + field + ": " + why); };
+  auto finite_or_unset = [&](double v, const char* field) {
+    if (std::isinf(v)) fail(field, "must be finite");
+  };
+  finite_or_unset(froude, "froude");
+  finite_or_unset(speed_m_s, "speed");
+  finite_or_unset(stride_hz, "stride frequency");
+  finite_or_unset(duty_factor, "duty factor");
+  finite_or_unset(step_height_m, "step height");
+  if (!std::isnan(froude) && !std::isnan(speed_m_s)) fail("froude", "give the Froude number or the speed, not both");
+  if (!std::isnan(froude) && !(froude > 0 && froude <= 10)) fail("froude", "must be in (0, 10]");
+  if (!std::isnan(speed_m_s) && !(speed_m_s > 0 && speed_m_s <= 30)) fail("speed", "must be in (0, 30] m/s");
+  if (!std::isnan(stride_hz) && !(stride_hz > 0 && stride_hz <= 20)) fail("stride frequency", "must be in (0, 20] Hz");
+  if (!std::isnan(duty_factor) && !(duty_factor >= 0.1 && duty_factor <= 0.95)) fail("duty factor", "must be in [0.1, 0.95]");
+  if (!std::isnan(step_height_m) && !(step_height_m >= 0 && step_height_m <= 2)) fail("step height", "must be in [0, 2] m");
+  if (!std::isfinite(phase)) fail("phase", "must be finite");
+  if (!(seconds > 0 && seconds <= 3600)) fail("seconds", "must be in (0, 3600]");
+  if (!(fps >= 1 && fps <= 1000)) fail("fps", "must be in [1, 1000]");
+  if (!(std::abs(yaw_rate_rad_s) <= 2 * kPi)) fail("yaw rate", "must be at most one turn per second");
+}
+
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr double kSwingLinear = 0.45;
+
+double smoothstep(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * (3 - 2 * s);
+}
+double lerp(double a, double b, double s) { return a + (b - a) * s; }
+Quat rot_x(double a) { return motion::from_angle_axis(a, Vec3::UnitX()); }
+Quat rot_y(double a) { return motion::from_angle_axis(a, Vec3::UnitY()); }
+Quat rot_z(double a) { return motion::from_angle_axis(a, Vec3::UnitZ()); }
+
+// Everything the posing needs to know about the creature, found once.
+struct Rig {
+  std::vector<LegRig> legs;
+  std::vector<Vec3> neutral;           // per leg: the foot's ground point relative to the root, rest frame
+  std::vector<double> anchor_height;   // per leg: height of the IK target above the ground point
+  std::vector<int> leg_of_joint;       // joint → leg whose first joint it is, or -1
+  std::vector<int> spine;              // root-side first, the joints between the root and the neck
+  std::vector<int> head_chain;         // neck first
+  std::vector<int> tail_chain;         // base first
+  std::vector<int> scapulae;           // quadruped forelimb roots' parents (not on the spine)
+  std::vector<std::pair<int, int>> arms;  // biped: upper arm and forearm of each non-leg forelimb (left first)
+  std::vector<double> arm_side;        // +1 left, -1 right
+  double root_height = 0;
+};
+
+std::vector<int> reversed(std::vector<int> v) {
+  std::reverse(v.begin(), v.end());
+  return v;
+}
+
+Rig make_rig(const Creature& c) {
+  const motion::Skeleton& s = c.skeleton;
+  Rig rig;
+  const std::vector<Vec3> rest = s.rest_positions();
+  rig.root_height = rest[0].y();
+  rig.leg_of_joint.assign(s.joint_count(), -1);
+  for (size_t i = 0; i < c.legs.size(); ++i) {
+    rig.legs.push_back(make_leg_rig(c, static_cast<int>(i)));
+    const Vec3 anchor = rest[c.legs[i].tip];
+    rig.neutral.push_back(Vec3(anchor.x() - rest[0].x(), 0, anchor.z() - rest[0].z()));
+    rig.anchor_height.push_back(anchor.y());
+    rig.leg_of_joint[c.legs[i].joints[0]] = static_cast<int>(i);
+  }
+  const motion::Roles roles = c.roles();
+  if (const motion::Effector* head = roles.find(motion::Role::Head)) {
+    rig.head_chain = reversed(s.limb_chain(head->joint));
+    for (int j = s.joints[rig.head_chain.front()].parent; j > 0; j = s.joints[j].parent) rig.spine.push_back(j);
+    rig.spine = reversed(rig.spine);
+  }
+  if (const motion::Effector* tail = roles.find(motion::Role::Tail)) rig.tail_chain = reversed(s.limb_chain(tail->joint));
+  for (size_t i = 0; i < c.legs.size(); ++i) {
+    const int parent = s.joints[c.legs[i].joints[0]].parent;
+    if (c.plan.kind == BodyKind::Quadruped && c.plan.legs[i].role == motion::Role::Forelimb && parent > 0 &&
+        std::find(rig.spine.begin(), rig.spine.end(), parent) == rig.spine.end()) {
+      rig.scapulae.push_back(parent);
+    }
+  }
+  if (c.plan.kind == BodyKind::Biped) {
+    for (const motion::Effector& e : roles.effectors) {
+      if (e.role != motion::Role::Forelimb || e.foot) continue;
+      const std::vector<int> chain = s.limb_chain(e.joint);  // hand first
+      if (chain.size() < 2) continue;
+      const int upper = chain.size() >= 3 ? chain[chain.size() - 2] : chain.back();
+      const int fore = chain.size() >= 3 ? chain[chain.size() - 3] : chain[0];
+      rig.arms.push_back({upper, fore});
+      rig.arm_side.push_back(e.side == motion::Side::Right ? -1 : 1);
+    }
+  }
+  return rig;
+}
+
+// The gait's parameters after defaults and the Froude relation.
+struct Resolved {
+  const GaitSpec* spec = nullptr;
+  double leg_m = 0, speed = 0, froude = 0, stride_hz = 1, stride_m = 0, duty = 1, step_height = 0;
+};
+
+Resolved resolve(const Creature& c, const GaitOptions& o) {
+  Resolved r;
+  r.spec = &find_gait(c.plan.kind, o.gait);
+  r.leg_m = c.leg_length_m;
+  if (!r.spec->stepping) return r;
+  r.froude = !std::isnan(o.froude) ? o.froude : r.spec->froude;
+  r.speed = !std::isnan(o.speed_m_s) ? o.speed_m_s : std::sqrt(r.froude * kGravity * r.leg_m);
+  r.froude = r.speed * r.speed / (kGravity * r.leg_m);
+  // Alexander (1984): relative stride length λ/h ≈ 2.3 (v²/gh)^0.3 across mammals.
+  r.stride_hz = !std::isnan(o.stride_hz) ? o.stride_hz : r.speed / (2.3 * std::pow(r.froude, 0.3) * r.leg_m);
+  r.stride_m = r.speed / r.stride_hz;
+  r.duty = !std::isnan(o.duty_factor) ? o.duty_factor : r.spec->duty_factor;
+  r.step_height = !std::isnan(o.step_height_m) ? o.step_height_m : r.spec->step_height * r.leg_m;
+  return r;
+}
+
+// Where a foot is at time t: planted, or on its swing arc between two stances.
+struct FootState {
+  Vec3 ground = Vec3::Zero();  // point on (or above) the floor under the anchor
+  double yaw_rad = 0;
+  bool planted = true;
+};
+
+class FootTrack {
+ public:
+  FootTrack(std::vector<Stance> stances, double step_height_m, uint64_t seed, int leg)
+      : stances_(std::move(stances)), step_height_m_(step_height_m), seed_(seed), leg_(leg) {}
+  // Times must not decrease between calls.
+  FootState at(double t) {
+    while (cursor_ + 1 < stances_.size() && stances_[cursor_ + 1].on_s <= t) ++cursor_;
+    const Stance& a = stances_[cursor_];
+    if (t <= a.off_s || cursor_ + 1 >= stances_.size()) return {a.plant, a.yaw_rad, true};
+    const Stance& b = stances_[cursor_ + 1];
+    const double s = (t - a.off_s) / (b.on_s - a.off_s);
+    // Part linear, so the foot leaves and lands with some speed, as real feet do (and contact
+    // labels see crisp touchdowns); part smooth, so it swings through rather than snapping.
+    const double e = (1 - kSwingLinear) * smoothstep(s) + kSwingLinear * s;
+    const double height = step_height_m_ * (1 + 0.1 * seeded_noise(seed_, 100 + leg_, cursor_));
+    FootState f;
+    f.ground = a.plant + e * (b.plant - a.plant);
+    f.ground.y() += height * std::sin(kPi * s);
+    f.yaw_rad = lerp(a.yaw_rad, b.yaw_rad, e);
+    f.planted = false;
+    return f;
+  }
+  const std::vector<Stance>& stances() const { return stances_; }
+
+ private:
+  std::vector<Stance> stances_;
+  double step_height_m_;
+  uint64_t seed_;
+  int leg_;
+  size_t cursor_ = 0;
+};
+
+// One frame's body pose before the legs: root placement and the local rotations of the trunk,
+// head, tail and arms. Head and tail hold world orientations; they resolve in the FK pass.
+struct BodyPose {
+  Vec3 root = Vec3::Zero();
+  Quat root_rot;
+  double heading_rad = 0;      // where the head looks (world yaw)
+  double head_pitch_rad = 0;
+  double tail_raise_rad = 0, tail_wag_rad = 0;
+  double sit = 0;              // 0 standing … 1 seated
+};
+
+class Poser {
+ public:
+  Poser(const Creature& c, const Rig& rig, const Resolved& r, const GaitOptions& o)
+      : c_(c), rig_(rig), r_(r), o_(o), J_(c.skeleton.joint_count()) {
+    world_rot_.resize(J_);
+    world_pos_.resize(J_);
+  }
+
+  // Pose of frame t: fills the local rotations of the trunk joints and the root placement.
+  BodyPose body(double t, const BodyPath& path, std::vector<Quat>& local) const {
+    std::fill(local.begin(), local.end(), Quat{});
+    const GaitSpec& g = *r_.spec;
+    const BodyKind kind = c_.plan.kind;
+    const double L = r_.leg_m, rf = path.speed_factor(t);
+    const double cycle = r_.stride_hz * t + o_.phase, beta = r_.duty;
+    BodyPose p;
+    const double heading = path.heading_rad(t);
+    p.heading_rad = heading;
+    Vec3 offset = Vec3::Zero();  // in the heading frame: x left, y up, z forward
+    double yaw = 0, pitch = 0, roll = 0;
+    const double spine_n = std::max<size_t>(1, rig_.spine.size());
+    auto spine_all = [&](const Quat& q_total) {
+      for (int j : rig_.spine) local[j] = motion::slerp(Quat{}, q_total, 1.0 / spine_n);
+    };
+    if (g.stepping) {
+      const double bob_phase = 2 * kPi * g.bob_beats * (cycle - beta / 2);
+      offset.y() = -g.crouch * L * rf + (g.vaulting ? 1 : -1) * g.bob * L * std::cos(bob_phase) * rf;
+      if (kind == BodyKind::Biped) {
+        // Toward the stance leg, hips turning with the legs, the chest turning against them.
+        offset.x() = g.bob * L * std::cos(2 * kPi * (cycle - beta / 2)) * rf;
+        yaw = -0.07 * std::cos(2 * kPi * cycle) * rf;
+        spine_all(motion::mul(rot_y(0.12 * std::cos(2 * kPi * cycle) * rf), rot_x(g.lean_rad * rf)));
+        for (size_t a = 0; a < rig_.arms.size(); ++a) {
+          const double side_phase = rig_.arm_side[a] > 0 ? 0.0 : 0.5;
+          const double swing = g.arm_swing_rad * std::cos(2 * kPi * (cycle - side_phase)) * rf;
+          local[rig_.arms[a].first] = motion::mul(rot_z(rig_.arm_side[a] * 0.08), rot_x(swing));
+          local[rig_.arms[a].second] = rot_x(-g.elbow_rad * (0.4 + 0.6 * rf));
+        }
+      } else if (kind == BodyKind::Quadruped) {
+        roll = 0.03 * std::sin(2 * kPi * cycle) * rf;
+        spine_all(motion::mul(rot_y(0.05 * std::sin(2 * kPi * cycle) * rf),
+                              rot_x(g.spine_flex_rad * std::sin(2 * kPi * (cycle - 0.25)) * rf)));
+        for (size_t i = 0, k = 0; i < c_.legs.size() && k < rig_.scapulae.size(); ++i) {
+          if (c_.plan.legs[i].role != motion::Role::Forelimb) continue;
+          local[rig_.scapulae[k++]] = rot_x(-0.12 * std::cos(2 * kPi * (cycle - g.touchdown[i] - beta / 2)) * rf);
+        }
+        p.tail_raise_rad = 0.25 * rf;
+        p.tail_wag_rad = 0.25 * std::sin(2 * kPi * cycle) * rf;
+      }
+    } else if (g.gait_class == GaitClass::Idle) {
+      // Weight shift, breathing, looking around; rhythms vary with the seed.
+      const double f_shift = 0.12 * (1 + 0.15 * seeded_noise(o_.seed, 7, 0)), shift0 = seeded_noise(o_.seed, 7, 1);
+      offset.x() = 0.025 * L * std::sin(2 * kPi * (f_shift * t) + 3 * shift0);
+      offset.z() = 0.01 * L * std::sin(2 * kPi * (0.7 * f_shift * t) + 2 * shift0);
+      offset.y() = -0.01 * L + 0.004 * L * std::sin(2 * kPi * 0.25 * t);
+      spine_all(rot_x(0.015 * std::sin(2 * kPi * 0.25 * t)));
+      p.heading_rad += 0.3 * std::sin(2 * kPi * 0.06 * (1 + 0.2 * seeded_noise(o_.seed, 7, 2)) * t + 5 * shift0);
+      for (size_t a = 0; a < rig_.arms.size(); ++a) {
+        local[rig_.arms[a].first] = rot_z(rig_.arm_side[a] * 0.06);
+        local[rig_.arms[a].second] = rot_x(-0.15);
+      }
+      p.tail_wag_rad = 0.3 * std::sin(2 * kPi * 1.6 * t);
+    } else {  // sit
+      p.sit = smoothstep((t - 0.5) / 2.0);
+      sit_pose(p.sit, offset, pitch, local, p);
+    }
+    p.root = path.position(t) + Vec3(0, rig_.root_height, 0) + motion::rotate(rot_y(heading), offset);
+    p.root_rot = motion::mul(rot_y(heading + yaw), motion::mul(rot_x(pitch), rot_z(roll)));
+    return p;
+  }
+
+  // FK over the skeleton in joint order; leg roots solve their legs from the feet when asked.
+  // Returns false when a planted foot was out of reach.
+  bool pose(const BodyPose& p, std::vector<Quat>& local, const std::vector<FootState>* feet) {
+    const motion::Skeleton& s = c_.skeleton;
+    bool reached = true;
+    const Quat head_world = motion::mul(rot_y(p.heading_rad), rot_x(p.head_pitch_rad));
+    const Quat tail_world = motion::mul(rot_y(p.heading_rad + p.tail_wag_rad), rot_x(p.tail_raise_rad));
+    for (int j = 0; j < J_; ++j) {
+      const int parent = s.joints[j].parent;
+      if (parent < 0) {
+        world_rot_[j] = p.root_rot;
+        world_pos_[j] = p.root;
+        local[j] = p.root_rot;
+        continue;
+      }
+      world_pos_[j] = world_pos_[parent] + motion::rotate(world_rot_[parent], s.joints[j].offset);
+      hold_world(rig_.head_chain, j, parent, head_world, local);
+      hold_world(rig_.tail_chain, j, parent, tail_world, local);
+      const int leg = rig_.leg_of_joint[j];
+      if (leg >= 0 && feet) {
+        const FootState& f = (*feet)[leg];
+        LegSolveInput in;
+        in.parent_world = world_rot_[parent];
+        in.hip = world_pos_[j];
+        in.target = f.ground + Vec3(0, rig_.anchor_height[leg], 0);
+        in.body_world = world_rot_[parent];
+        in.foot_world = rot_y(f.yaw_rad);
+        if (c_.plan.legs[leg].ik == LegIk::Pantograph && p.sit > 0 && c_.plan.legs[leg].role == motion::Role::Hindlimb) {
+          in.distal_blend = p.sit;  // sitting: the metatarsus lies down, the hock near the floor
+          in.distal_dir = motion::rotate(rot_y(f.yaw_rad), Vec3(0, -0.15, 1).normalized());
+        }
+        const LegSolveOutput out = solve_leg(rig_.legs[leg], in);
+        for (int k = 0; k < 3; ++k) local[rig_.legs[leg].joints[k]] = out.local[k];
+        reached = reached && (out.reached || !f.planted);
+      }
+      world_rot_[j] = motion::mul(world_rot_[parent], local[j]);
+    }
+    return reached;
+  }
+
+  const std::vector<Vec3>& world_positions() const { return world_pos_; }
+
+  // How far the root may rise (negative: must sink) so every foot target stays within reach.
+  double max_root_lift(const std::vector<FootState>& feet) const {
+    double lift = 1e9;
+    for (size_t i = 0; i < feet.size(); ++i) {
+      const LegRig& leg = rig_.legs[i];
+      const Vec3 hip = world_pos_[leg.joints[0]];
+      const Vec3 target = feet[i].ground + Vec3(0, rig_.anchor_height[i], 0);
+      double reach = 0, horizontal = Vec3(hip.x() - target.x(), 0, hip.z() - target.z()).norm();
+      if (leg.ik == LegIk::Coxa) {
+        reach = (leg.bone[1].norm() + leg.bone[2].norm()) * leg.max_extension;
+        horizontal = std::max(0.0, horizontal - leg.bone[0].norm());
+      } else {
+        reach = (leg.bone[0].norm() + leg.bone[1].norm() + leg.bone[2].norm()) * leg.max_extension;
+      }
+      reach *= 0.999;
+      const double vertical = horizontal < reach ? std::sqrt(reach * reach - horizontal * horizontal) : 0.2 * reach;
+      lift = std::min(lift, target.y() + vertical - hip.y());
+    }
+    return lift;
+  }
+
+ private:
+  // Sets the local rotation of chain joint j so the chain reaches `world` at its end, spreading
+  // the correction over the chain (the neck takes part, the head the rest).
+  void hold_world(const std::vector<int>& chain, int j, int parent, const Quat& world, std::vector<Quat>& local) const {
+    const auto it = std::find(chain.begin(), chain.end(), j);
+    if (it == chain.end()) return;
+    const size_t k = it - chain.begin(), remaining = chain.size() - k;
+    const Quat needed = motion::mul(motion::conjugate(world_rot_[parent]), world);
+    local[j] = motion::slerp(Quat{}, needed, 1.0 / remaining);
+  }
+
+  // Sitting: a quadruped folds its hind legs and pitches nose-up; a biped squats with its trunk
+  // leaning forward for balance, then sits back on the floor.
+  void sit_pose(double s, Vec3& offset, double& pitch, std::vector<Quat>& local, BodyPose& p) const {
+    const double y0 = rig_.root_height;
+    if (c_.plan.kind == BodyKind::Quadruped) {
+      const double drop = 0.65 * y0 * s;
+      offset = Vec3(0, -drop, -0.12 * r_.leg_m * s);
+      pitch = -quadruped_sit_pitch(drop) * 1.0;
+      p.head_pitch_rad = 0;
+      p.tail_raise_rad = 0.2 * s;
+      return;
+    }
+    // Biped: squat (s < 0.6), then sit down behind the feet.
+    const double squat = smoothstep(s / 0.6), seat = smoothstep((s - 0.6) / 0.4);
+    const double seat_height = c_.plan.segment_radius_m(c_.skeleton.joints[0].name) + 0.02;
+    offset.y() = lerp(0, 0.55 * y0 - y0, squat) + lerp(0, seat_height - 0.55 * y0, seat);
+    offset.z() = -0.3 * r_.leg_m * squat - 0.25 * r_.leg_m * seat;
+    const double lean = lerp(0, 0.9, squat) - 0.55 * seat;
+    for (int j : rig_.spine) local[j] = rot_x(lean / std::max<size_t>(1, rig_.spine.size()));
+    pitch = 0.35 * squat - 0.2 * seat;
+    for (size_t a = 0; a < rig_.arms.size(); ++a) {
+      // Reaching forward for balance, then resting forward over the knees.
+      local[rig_.arms[a].first] = motion::mul(rot_z(rig_.arm_side[a] * 0.1), rot_x(-1.1 * squat - 0.2 * seat));
+      local[rig_.arms[a].second] = rot_x(-0.3 - 0.4 * seat);
+    }
+  }
+
+  // Nose-up pitch that keeps the shoulders near their standing height when the hips drop by `drop`.
+  double quadruped_sit_pitch(double drop) const {
+    double along = 0;
+    const std::vector<Vec3> rest = c_.skeleton.rest_positions();
+    for (size_t i = 0; i < c_.legs.size(); ++i) {
+      if (c_.plan.legs[i].role == motion::Role::Forelimb) along = std::max(along, rest[c_.legs[i].joints[0]].z() - rest[0].z());
+    }
+    return along > 0 ? std::asin(std::clamp(0.85 * drop / along, 0.0, 0.9)) : 0;
+  }
+
+  const Creature& c_;
+  const Rig& rig_;
+  const Resolved& r_;
+  const GaitOptions& o_;
+  int J_;
+  std::vector<Quat> world_rot_;
+  std::vector<Vec3> world_pos_;
+};
+
+// Lowers `lift` to a smooth curve that never exceeds it: a moving minimum, then a moving mean,
+// each over `half` frames either side.
+std::vector<double> smooth_below(const std::vector<double>& lift, int half) {
+  const int n = static_cast<int>(lift.size());
+  std::vector<double> low(n), out(n);
+  for (int f = 0; f < n; ++f) {
+    double m = lift[f];
+    for (int k = std::max(0, f - half); k <= std::min(n - 1, f + half); ++k) m = std::min(m, lift[k]);
+    low[f] = m;
+  }
+  for (int f = 0; f < n; ++f) {
+    const int a = std::max(0, f - half), b = std::min(n - 1, f + half);
+    double sum = 0;
+    for (int k = a; k <= b; ++k) sum += low[k];
+    out[f] = sum / (b - a + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+GaitResult generate_gait(const Creature& c, const GaitOptions& o) {
+  o.validate();
+  const Resolved r = resolve(c, o);
+  const GaitSpec& g = *r.spec;
+  if (g.stepping && g.touchdown.size() != c.legs.size()) {
+    throw Error("gait " + g.name + " has phases for " + std::to_string(g.touchdown.size()) + " legs, the creature has " +
+                std::to_string(c.legs.size()));
+  }
+  const Rig rig = make_rig(c);
+  const double pad = g.stepping ? 3 / r.stride_hz : 1;
+  const BodyPath path(o, r.speed, -pad, o.seconds + pad);
+  std::vector<FootTrack> tracks;
+  for (size_t i = 0; i < c.legs.size(); ++i) {
+    tracks.emplace_back(plan_stances(g, o, path, static_cast<int>(i), rig.neutral[i], r.stride_hz, r.duty, r.stride_m, r.leg_m),
+                        r.step_height, o.seed, static_cast<int>(i));
+  }
+  const int frames = std::max(1, static_cast<int>(std::lround(o.seconds * o.fps)));
+  const double dt = 1 / o.fps;
+  GaitResult result;
+  motion::Motion& m = result.motion;
+  m = motion::rest_motion(c.skeleton, frames, dt);
+  const int J = c.skeleton.joint_count();
+  Poser poser(c, rig, r, o);
+  std::vector<Quat> local(J);
+  std::vector<BodyPose> bodies(frames);
+  std::vector<std::vector<FootState>> feet(frames, std::vector<FootState>(c.legs.size()));
+  // Pass 1: body and feet per frame, and how high the body may stand so planted feet stay in reach.
+  std::vector<double> lift(frames);
+  for (int f = 0; f < frames; ++f) {
+    const double t = f * dt;
+    bodies[f] = poser.body(t, path, local);
+    for (size_t i = 0; i < tracks.size(); ++i) feet[f][i] = tracks[i].at(t);
+    poser.pose(bodies[f], local, nullptr);
+    lift[f] = std::min(0.0, poser.max_root_lift(feet[f]));
+  }
+  const std::vector<double> lowered = smooth_below(lift, std::max(1, static_cast<int>(std::lround(0.08 * o.fps))));
+  // Pass 2: the final pose with the legs solved.
+  for (int f = 0; f < frames; ++f) {
+    const double t = f * dt;
+    BodyPose body = poser.body(t, path, local);
+    body.root.y() += lowered[f];
+    if (!poser.pose(body, local, &feet[f])) ++result.summary.unreachable_frames;
+    m.translation(f, 0) = body.root;
+    for (int j = 0; j < J; ++j) m.rotation(f, j) = local[j];
+  }
+  GaitSummary& s = result.summary;
+  s.creature = c.plan.name;
+  s.gait = g.name;
+  s.gait_class = g.gait_class;
+  s.leg_length_m = r.leg_m;
+  s.froude = r.froude;
+  s.speed_m_s = r.speed;
+  s.stride_hz = g.stepping ? r.stride_hz : 0;
+  s.duty_factor = r.duty;
+  s.step_height_m = r.step_height;
+  s.phase = o.phase;
+  s.seconds = frames * dt;
+  s.fps = o.fps;
+  s.yaw_rate_rad_s = o.yaw_rate_rad_s;
+  s.touchdown = g.touchdown;
+  for (const FootTrack& track : tracks) {
+    std::vector<std::pair<double, double>> stances;
+    for (const Stance& st : track.stances()) {
+      const double on = std::max(0.0, st.on_s), off = std::min(s.seconds, st.off_s);
+      if (off > on) stances.push_back({on, off});
+    }
+    s.stances_s.push_back(stances);
+  }
+  return result;
+}
+
+}  // namespace puppetry::models
