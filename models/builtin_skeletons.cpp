@@ -50,8 +50,9 @@ motion::Skeleton human_skeleton() {
     const double x = side_x(side);
     const std::string p = side_prefix(side);
     const int up = b.add(p + "UpLeg", hips, Vec3(x * 0.09, -0.06, 0));
-    const int leg = b.add(p + "Leg", up, Vec3(0, -0.42, 0.005));
-    const int foot = b.add(p + "Foot", leg, Vec3(0, -0.40, -0.005));
+    // The ankle sits a few centimetres behind the hip, so standing weight falls over the foot.
+    const int leg = b.add(p + "Leg", up, Vec3(0, -0.42, 0.0));
+    const int foot = b.add(p + "Foot", leg, Vec3(0, -0.40, -0.04));
     const int toe = b.add(p + "ToeBase", foot, Vec3(0, -0.06, 0.13));
     b.end(toe, Vec3(0, -0.02, 0.06));
   }

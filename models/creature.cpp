@@ -127,6 +127,11 @@ LegPlan parse_leg(const TomlReader& r, const toml::table& t, const std::string& 
     leg.max_extension = r.positive(*n, key + ".max_extension");
     if (leg.max_extension > 1) throw Error(r.where(*n, key + ".max_extension") + ": must be at most 1");
   }
+  if (const toml::node* n = t.get("swing_flex_deg")) {
+    const double deg = r.number(*n, key + ".swing_flex_deg");
+    if (!(deg >= 0 && deg <= 150)) throw Error(r.where(*n, key + ".swing_flex_deg") + ": must be in [0, 150] degrees");
+    leg.swing_flex_rad = deg * motion::kDegToRad;
+  }
   return leg;
 }
 

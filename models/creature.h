@@ -35,6 +35,7 @@ struct LegPlan {
   motion::Role role = motion::Role::Hindlimb;
   motion::Side side = motion::Side::Left;
   double max_extension = 0.97;      // fraction of the leg's full reach it may use
+  double swing_flex_rad = 0;        // two-bone legs: how far the foot folds back at mid-swing
 };
 
 // Joint range in degrees about the joint's local x, y and z axes (applied as MuJoCo hinge ranges).

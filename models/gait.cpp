@@ -56,11 +56,13 @@ struct Rig {
   std::vector<LegRig> legs;
   std::vector<Vec3> neutral;           // per leg: the foot's ground point relative to the root, rest frame
   std::vector<double> anchor_height;   // per leg: height of the IK target above the ground point
+  std::vector<Vec3> toe_from_anchor;   // per leg: rest vector from a two-bone leg's ankle to its foot's lowest point
   std::vector<int> leg_of_joint;       // joint → leg whose first joint it is, or -1
   std::vector<int> spine;              // root-side first, the joints between the root and the neck
   std::vector<int> head_chain;         // neck first
   std::vector<int> tail_chain;         // base first
-  std::vector<int> scapulae;           // quadruped forelimb roots' parents (not on the spine)
+  std::vector<int> scapula_leg;        // joint → forelimb whose root hangs from it (a shoulder blade), or -1
+  std::vector<double> scapula_rest_rad;  // per joint: rest angle from the blade's top to that leg's foot
   std::vector<std::pair<int, int>> arms;  // biped: upper arm and forearm of each non-leg forelimb (left first)
   std::vector<double> arm_side;        // +1 left, -1 right
   double root_height = 0;
@@ -82,6 +84,15 @@ Rig make_rig(const Creature& c) {
     const Vec3 anchor = rest[c.legs[i].tip];
     rig.neutral.push_back(Vec3(anchor.x() - rest[0].x(), 0, anchor.z() - rest[0].z()));
     rig.anchor_height.push_back(anchor.y());
+    Vec3 toe = anchor;
+    std::vector<int> below = {c.legs[i].tip};
+    for (size_t k = 0; k < below.size(); ++k) {
+      if (below[k] >= s.joint_count()) continue;
+      for (int child : s.children(below[k])) below.push_back(child);
+      for (int e : s.end_sites_of(below[k])) below.push_back(s.joint_count() + e);
+    }
+    for (int p : below) toe = rest[p].y() < toe.y() ? rest[p] : toe;
+    rig.toe_from_anchor.push_back(toe - anchor);
     rig.leg_of_joint[c.legs[i].joints[0]] = static_cast<int>(i);
   }
   const motion::Roles roles = c.roles();
@@ -91,11 +102,15 @@ Rig make_rig(const Creature& c) {
     rig.spine = reversed(rig.spine);
   }
   if (const motion::Effector* tail = roles.find(motion::Role::Tail)) rig.tail_chain = reversed(s.limb_chain(tail->joint));
+  rig.scapula_leg.assign(s.joint_count(), -1);
+  rig.scapula_rest_rad.assign(s.joint_count(), 0);
   for (size_t i = 0; i < c.legs.size(); ++i) {
     const int parent = s.joints[c.legs[i].joints[0]].parent;
     if (c.plan.kind == BodyKind::Quadruped && c.plan.legs[i].role == motion::Role::Forelimb && parent > 0 &&
         std::find(rig.spine.begin(), rig.spine.end(), parent) == rig.spine.end()) {
-      rig.scapulae.push_back(parent);
+      rig.scapula_leg[parent] = static_cast<int>(i);
+      const Vec3 d = rest[c.legs[i].tip] - rest[parent];
+      rig.scapula_rest_rad[parent] = std::atan2(d.z(), -d.y());
     }
   }
   if (c.plan.kind == BodyKind::Biped) {
@@ -134,11 +149,23 @@ Resolved resolve(const Creature& c, const GaitOptions& o) {
   return r;
 }
 
+// How far a swinging foot is folded: smoothly in after liftoff, and out again by three quarters
+// of the swing so it lands flat and still.
+double swing_fold(double s) {
+  if (s <= 0 || s >= 0.75) return 0;
+  const double w = std::sin(kPi * s / 0.75);
+  return w * w;
+}
+
+// Sitting down: 0 standing (the first half second), 1 seated (two seconds later).
+double sit_progress(double t_s) { return smoothstep((t_s - 0.5) / 2.0); }
+
 // Where a foot is at time t: planted, or on its swing arc between two stances.
 struct FootState {
   Vec3 ground = Vec3::Zero();  // point on (or above) the floor under the anchor
   double yaw_rad = 0;
   bool planted = true;
+  double swing = 0;            // progress through the swing, 0 … 1 (0 while planted)
 };
 
 class FootTrack {
@@ -161,6 +188,7 @@ class FootTrack {
     f.ground.y() += height * std::sin(kPi * s);
     f.yaw_rad = lerp(a.yaw_rad, b.yaw_rad, e);
     f.planted = false;
+    f.swing = s;
     return f;
   }
   const std::vector<Stance>& stances() const { return stances_; }
@@ -182,6 +210,7 @@ struct BodyPose {
   double head_pitch_rad = 0;
   double tail_raise_rad = 0, tail_wag_rad = 0;
   double sit = 0;              // 0 standing … 1 seated
+  double trunk_lean_rad = 0;   // sitting biped: forward lean spread over the spine
 };
 
 class Poser {
@@ -193,7 +222,8 @@ class Poser {
   }
 
   // Pose of frame t: fills the local rotations of the trunk joints and the root placement.
-  BodyPose body(double t, const BodyPath& path, std::vector<Quat>& local) const {
+  // `trunk_lean_rad` overrides a sitting biped's trunk lean (the balance solve sets it).
+  BodyPose body(double t, const BodyPath& path, std::vector<Quat>& local, double trunk_lean_rad = kUnset) const {
     std::fill(local.begin(), local.end(), Quat{});
     const GaitSpec& g = *r_.spec;
     const BodyKind kind = c_.plan.kind;
@@ -226,10 +256,6 @@ class Poser {
         roll = 0.03 * std::sin(2 * kPi * cycle) * rf;
         spine_all(motion::mul(rot_y(0.05 * std::sin(2 * kPi * cycle) * rf),
                               rot_x(g.spine_flex_rad * std::sin(2 * kPi * (cycle - 0.25)) * rf)));
-        for (size_t i = 0, k = 0; i < c_.legs.size() && k < rig_.scapulae.size(); ++i) {
-          if (c_.plan.legs[i].role != motion::Role::Forelimb) continue;
-          local[rig_.scapulae[k++]] = rot_x(-0.12 * std::cos(2 * kPi * (cycle - g.touchdown[i] - beta / 2)) * rf);
-        }
         p.tail_raise_rad = 0.25 * rf;
         p.tail_wag_rad = 0.25 * std::sin(2 * kPi * cycle) * rf;
       }
@@ -247,17 +273,17 @@ class Poser {
       }
       p.tail_wag_rad = 0.3 * std::sin(2 * kPi * 1.6 * t);
     } else {  // sit
-      p.sit = smoothstep((t - 0.5) / 2.0);
-      sit_pose(p.sit, offset, pitch, local, p);
+      p.sit = sit_progress(t);
+      sit_pose(p.sit, offset, pitch, local, p, trunk_lean_rad);
     }
     p.root = path.position(t) + Vec3(0, rig_.root_height, 0) + motion::rotate(rot_y(heading), offset);
     p.root_rot = motion::mul(rot_y(heading + yaw), motion::mul(rot_x(pitch), rot_z(roll)));
     return p;
   }
 
-  // FK over the skeleton in joint order; leg roots solve their legs from the feet when asked.
-  // Returns false when a planted foot was out of reach.
-  bool pose(const BodyPose& p, std::vector<Quat>& local, const std::vector<FootState>* feet) {
+  // FK over the skeleton in joint order; leg roots solve their legs from the feet when asked
+  // (shoulder blades follow the feet either way). Returns false when a planted foot was out of reach.
+  bool pose(const BodyPose& p, std::vector<Quat>& local, const std::vector<FootState>& feet, bool solve_legs) {
     const motion::Skeleton& s = c_.skeleton;
     bool reached = true;
     const Quat head_world = motion::mul(rot_y(p.heading_rad), rot_x(p.head_pitch_rad));
@@ -271,17 +297,22 @@ class Poser {
         continue;
       }
       world_pos_[j] = world_pos_[parent] + motion::rotate(world_rot_[parent], s.joints[j].offset);
+      if (rig_.scapula_leg[j] >= 0) swing_scapula(j, parent, feet[rig_.scapula_leg[j]], local);
       hold_world(rig_.head_chain, j, parent, head_world, local);
       hold_world(rig_.tail_chain, j, parent, tail_world, local);
       const int leg = rig_.leg_of_joint[j];
-      if (leg >= 0 && feet) {
-        const FootState& f = (*feet)[leg];
+      if (leg >= 0 && solve_legs) {
+        const FootState& f = feet[leg];
         LegSolveInput in;
         in.parent_world = world_rot_[parent];
         in.hip = world_pos_[j];
-        in.target = f.ground + Vec3(0, rig_.anchor_height[leg], 0);
         in.body_world = world_rot_[parent];
-        in.foot_world = rot_y(f.yaw_rad);
+        // A swinging foot folds back (a dog's carpus, a foot after toe-off) and unfolds to land;
+        // the ankle moves so the foot's lowest point keeps to the planned arc.
+        const Quat level = rot_y(f.yaw_rad);
+        in.foot_world = motion::mul(level, rot_x(c_.plan.legs[leg].swing_flex_rad * swing_fold(f.swing)));
+        const Vec3& toe = rig_.toe_from_anchor[leg];
+        in.target = f.ground + Vec3(0, rig_.anchor_height[leg], 0) + motion::rotate(level, toe) - motion::rotate(in.foot_world, toe);
         if (c_.plan.legs[leg].ik == LegIk::Pantograph && p.sit > 0 && c_.plan.legs[leg].role == motion::Role::Hindlimb) {
           in.distal_blend = p.sit;  // sitting: the metatarsus lies down, the hock near the floor
           in.distal_dir = motion::rotate(rot_y(f.yaw_rad), Vec3(0, -0.15, 1).normalized());
@@ -296,11 +327,17 @@ class Poser {
   }
 
   const std::vector<Vec3>& world_positions() const { return world_pos_; }
+  Vec3 center_of_mass(const MassModel& mass) const {
+    return models::center_of_mass(mass, world_pos_.data(), world_rot_.data());
+  }
 
   // How far the root may rise (negative: must sink) so every foot target stays within reach.
   double max_root_lift(const std::vector<FootState>& feet) const {
     double lift = 1e9;
     for (size_t i = 0; i < feet.size(); ++i) {
+      // A foot lifting off may fall short of its arc (it would peel off the toes); one reaching
+      // for its next foothold must get there.
+      if (!feet[i].planted && feet[i].swing < 0.5) continue;
       const LegRig& leg = rig_.legs[i];
       const Vec3 hip = world_pos_[leg.joints[0]];
       const Vec3 target = feet[i].ground + Vec3(0, rig_.anchor_height[i], 0);
@@ -319,6 +356,16 @@ class Poser {
   }
 
  private:
+  // A shoulder blade turns about its top toward the foot, half as far as the limb does: the
+  // shoulder joint moves with the leg, which lengthens a quadruped's forelimb stride as in life.
+  void swing_scapula(int j, int parent, const FootState& foot, std::vector<Quat>& local) const {
+    const int leg = rig_.scapula_leg[j];
+    const Vec3 target = foot.ground + Vec3(0, rig_.anchor_height[leg], 0);
+    const Vec3 d = motion::rotate(motion::conjugate(world_rot_[parent]), target - world_pos_[j]);
+    const double angle = std::atan2(d.z(), -d.y());
+    local[j] = rot_x(-0.5 * (angle - rig_.scapula_rest_rad[j]));
+  }
+
   // Sets the local rotation of chain joint j so the chain reaches `world` at its end, spreading
   // the correction over the chain (the neck takes part, the head the rest).
   void hold_world(const std::vector<int>& chain, int j, int parent, const Quat& world, std::vector<Quat>& local) const {
@@ -331,10 +378,10 @@ class Poser {
 
   // Sitting: a quadruped folds its hind legs and pitches nose-up; a biped squats with its trunk
   // leaning forward for balance, then sits back on the floor.
-  void sit_pose(double s, Vec3& offset, double& pitch, std::vector<Quat>& local, BodyPose& p) const {
+  void sit_pose(double s, Vec3& offset, double& pitch, std::vector<Quat>& local, BodyPose& p, double lean_rad) const {
     const double y0 = rig_.root_height;
     if (c_.plan.kind == BodyKind::Quadruped) {
-      const double drop = 0.65 * y0 * s;
+      const double drop = 0.55 * y0 * s;
       offset = Vec3(0, -drop, -0.12 * r_.leg_m * s);
       pitch = -quadruped_sit_pitch(drop) * 1.0;
       p.head_pitch_rad = 0;
@@ -345,13 +392,14 @@ class Poser {
     const double squat = smoothstep(s / 0.6), seat = smoothstep((s - 0.6) / 0.4);
     const double seat_height = c_.plan.segment_radius_m(c_.skeleton.joints[0].name) + 0.02;
     offset.y() = lerp(0, 0.55 * y0 - y0, squat) + lerp(0, seat_height - 0.55 * y0, seat);
-    offset.z() = -0.3 * r_.leg_m * squat - 0.25 * r_.leg_m * seat;
-    const double lean = lerp(0, 0.9, squat) - 0.55 * seat;
+    offset.z() = -0.15 * r_.leg_m * squat - 0.5 * r_.leg_m * seat;
+    const double lean = std::isnan(lean_rad) ? lerp(0, 0.9, squat) - 0.55 * seat : lean_rad;
+    p.trunk_lean_rad = lean;
     for (int j : rig_.spine) local[j] = rot_x(lean / std::max<size_t>(1, rig_.spine.size()));
-    pitch = 0.35 * squat - 0.2 * seat;
+    pitch = 0.35 * squat - 0.5 * seat;  // the pelvis tilts back once seated
     for (size_t a = 0; a < rig_.arms.size(); ++a) {
       // Reaching forward for balance, then resting forward over the knees.
-      local[rig_.arms[a].first] = motion::mul(rot_z(rig_.arm_side[a] * 0.1), rot_x(-1.1 * squat - 0.2 * seat));
+      local[rig_.arms[a].first] = motion::mul(rot_z(rig_.arm_side[a] * 0.1), rot_x(-1.5 * squat + 0.2 * seat));
       local[rig_.arms[a].second] = rot_x(-0.3 - 0.4 * seat);
     }
   }
@@ -394,6 +442,40 @@ std::vector<double> smooth_below(const std::vector<double>& lift, int half) {
   return out;
 }
 
+// A squatting biped leans its trunk forward just enough to keep its centre of mass over its
+// feet, away from heel and toe (bisection: more lean, further forward); once it sits, the lean
+// relaxes to the seated one.
+double balanced_trunk_lean(Poser& poser, const MassModel& mass, const Rig& rig, double t, const BodyPath& path,
+                           const std::vector<FootState>& feet, std::vector<Quat>& local) {
+  const double seat = smoothstep((sit_progress(t) - 0.6) / 0.4), seated_lean = 0.35;
+  if (seat >= 1) return seated_lean;
+  const double heading = path.heading_rad(t);
+  const Vec3 forward(std::sin(heading), 0, std::cos(heading));
+  double heel = 0, toe = 0;
+  for (size_t i = 0; i < feet.size(); ++i) {
+    heel += feet[i].ground.dot(forward) / feet.size();
+    toe += (feet[i].ground + motion::rotate(rot_y(feet[i].yaw_rad), rig.toe_from_anchor[i])).dot(forward) / feet.size();
+  }
+  const double lo = heel + 0.25 * (toe - heel), hi = heel + 0.75 * (toe - heel);
+  auto com_forward = [&](double lean) {
+    poser.pose(poser.body(t, path, local, lean), local, feet, true);
+    return poser.center_of_mass(mass).dot(forward);
+  };
+  const BodyPose natural = poser.body(t, path, local);
+  double lean = natural.trunk_lean_rad;
+  const double at = com_forward(lean);
+  if (at < lo || at > hi) {
+    const double goal = at < lo ? lo : hi;
+    double a = 0, b = 1.4;
+    for (int k = 0; k < 24; ++k) {
+      const double mid = 0.5 * (a + b);
+      (com_forward(mid) < goal ? a : b) = mid;
+    }
+    lean = 0.5 * (a + b);
+  }
+  return lerp(lean, seated_lean, seat);
+}
+
 }  // namespace
 
 GaitResult generate_gait(const Creature& c, const GaitOptions& o) {
@@ -423,21 +505,25 @@ GaitResult generate_gait(const Creature& c, const GaitOptions& o) {
   std::vector<BodyPose> bodies(frames);
   std::vector<std::vector<FootState>> feet(frames, std::vector<FootState>(c.legs.size()));
   // Pass 1: body and feet per frame, and how high the body may stand so planted feet stay in reach.
+  const bool balance = g.gait_class == GaitClass::Sit && c.plan.kind == BodyKind::Biped;
+  const MassModel mass = mass_model(c);
+  std::vector<double> lean(frames, kUnset);
   std::vector<double> lift(frames);
   for (int f = 0; f < frames; ++f) {
     const double t = f * dt;
-    bodies[f] = poser.body(t, path, local);
     for (size_t i = 0; i < tracks.size(); ++i) feet[f][i] = tracks[i].at(t);
-    poser.pose(bodies[f], local, nullptr);
+    if (balance) lean[f] = balanced_trunk_lean(poser, mass, rig, t, path, feet[f], local);
+    bodies[f] = poser.body(t, path, local, lean[f]);
+    poser.pose(bodies[f], local, feet[f], false);
     lift[f] = std::min(0.0, poser.max_root_lift(feet[f]));
   }
   const std::vector<double> lowered = smooth_below(lift, std::max(1, static_cast<int>(std::lround(0.08 * o.fps))));
   // Pass 2: the final pose with the legs solved.
   for (int f = 0; f < frames; ++f) {
     const double t = f * dt;
-    BodyPose body = poser.body(t, path, local);
+    BodyPose body = poser.body(t, path, local, lean[f]);
     body.root.y() += lowered[f];
-    if (!poser.pose(body, local, &feet[f])) ++result.summary.unreachable_frames;
+    if (!poser.pose(body, local, feet[f], true)) ++result.summary.unreachable_frames;
     m.translation(f, 0) = body.root;
     for (int j = 0; j < J; ++j) m.rotation(f, j) = local[j];
   }

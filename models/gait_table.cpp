@@ -68,7 +68,7 @@ std::vector<GaitSpec> quadruped_gaits() {
 
 std::vector<GaitSpec> hexapod_gaits() {
   GaitSpec wave = named("wave", GaitClass::Walk, "wave (metachronal) gait: one leg at a time, back to front");
-  wave.froude = 0.05, wave.duty_factor = 0.83, wave.touchdown = {2.0 / 6, 5.0 / 6, 1.0 / 6, 4.0 / 6, 0, 3.0 / 6};
+  wave.froude = 0.05, wave.duty_factor = 0.85, wave.touchdown = {2.0 / 6, 5.0 / 6, 1.0 / 6, 4.0 / 6, 0, 3.0 / 6};
   wave.step_height = 0.3, wave.bob = 0;
   GaitSpec tripod = named("tripod", GaitClass::Trot, "alternating tripod: L1, R2, L3 then R1, L2, R3");
   tripod.froude = 0.3, tripod.duty_factor = 0.52, tripod.touchdown = {0, 0.5, 0.5, 0, 0, 0.5};

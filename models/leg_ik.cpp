@@ -21,15 +21,15 @@ Vec3 plane_normal(const Vec3& dir, const Vec3& hint) {
   return n.norm() > 1e-9 ? n.normalized() : any_perpendicular(dir);
 }
 
-// Forward and backward knees also lean up: the hint stays on the knee's side of the hip–foot line
-// whether the leg hangs (it is then just forward) or reaches out level (then it is up: sitting).
-Vec3 bend_vector(Bend bend) {
-  switch (bend) {
-    case Bend::Forward: return Vec3(0, 1, 1).normalized();
-    case Bend::Backward: return Vec3(0, 1, -1).normalized();
-    case Bend::Up: return Vec3::UnitY();
-  }
-  return Vec3::UnitZ();
+// The direction the middle joint bends toward, for a leg whose hip-to-foot direction is `e`.
+// Forward and backward knees bend within the body's sagittal plane, square to the leg, so the
+// hint never lines up with the leg however far it reaches or folds (standing: forward; sitting
+// with the foot out in front: up). Insect knees bend up.
+Vec3 bend_hint(Bend bend, const Quat& body, const Vec3& e) {
+  if (bend == Bend::Up) return motion::rotate(body, Vec3::UnitY());
+  const Vec3 lateral = motion::rotate(body, Vec3::UnitX());
+  const Vec3 forward_of_leg = e.cross(lateral);
+  return bend == Bend::Forward ? forward_of_leg : Vec3(-forward_of_leg);
 }
 
 Quat local_from(const Quat& parent_world, const Quat& world) { return motion::mul(motion::conjugate(parent_world), world); }
@@ -73,7 +73,7 @@ LegRig make_leg_rig(const Creature& c, int leg) {
   LegRig r;
   r.ik = c.plan.legs[leg].ik;
   r.joints = l.joints;
-  r.bend_body = bend_vector(c.plan.legs[leg].bend);
+  r.bend = c.plan.legs[leg].bend;
   r.max_extension = c.plan.legs[leg].max_extension;
   r.bone[0] = s.joints[l.joints[1]].offset;
   r.bone[1] = s.joints[l.joints[2]].offset;
@@ -86,7 +86,6 @@ LegRig make_leg_rig(const Creature& c, int leg) {
 
 LegSolveOutput solve_leg(const LegRig& r, const LegSolveInput& in) {
   LegSolveOutput out;
-  const Vec3 hint = motion::rotate(in.body_world, r.bend_body);
   const double a = r.bone[0].norm(), b = r.bone[1].norm(), c = r.bone[2].norm();
   if (r.ik == LegIk::Coxa) {
     // The coxa turns about the body's up axis so its end lines up with the foot, then femur and
@@ -100,9 +99,11 @@ LegSolveOutput solve_leg(const LegRig& r, const LegSolveInput& in) {
     }
     const Quat coxa_world = motion::mul(motion::from_angle_axis(yaw, up), in.body_world);
     const Vec3 femur_pos = in.hip + motion::rotate(coxa_world, r.bone[0]);
+    const Vec3 hint = bend_hint(r.bend, in.body_world, (in.target - femur_pos).normalized());
     const TwoBoneSolution s = solve_two_bone(femur_pos, in.target, b, c, hint, r.max_extension);
     const Vec3 rest_e = (r.bone[1] + r.bone[2]).normalized();
-    const Vec3 n0 = plane_normal(rest_e, r.bend_body), n = plane_normal((s.end - femur_pos).normalized(), hint);
+    const Vec3 n0 = plane_normal(rest_e, bend_hint(r.bend, Quat{}, rest_e));
+    const Vec3 n = plane_normal((s.end - femur_pos).normalized(), hint);
     const Quat femur_world = aim(r.bone[1], n0, s.knee - femur_pos, n);
     const Quat tibia_world = aim(r.bone[2], n0, s.end - s.knee, n);
     out.local = {local_from(in.parent_world, coxa_world), local_from(coxa_world, femur_world),
@@ -111,7 +112,9 @@ LegSolveOutput solve_leg(const LegRig& r, const LegSolveInput& in) {
     out.reached = s.reached;
     return out;
   }
-  const Vec3 n0 = plane_normal(r.rest_tip_from_hip.normalized(), r.bend_body);
+  const Vec3 rest_e = r.rest_tip_from_hip.normalized();
+  const Vec3 n0 = plane_normal(rest_e, bend_hint(r.bend, Quat{}, rest_e));
+  const Vec3 hint = bend_hint(r.bend, in.body_world, (in.target - in.hip).normalized());
   if (r.ik == LegIk::TwoBone) {
     const TwoBoneSolution s = solve_two_bone(in.hip, in.target, a, b, hint, r.max_extension);
     const Vec3 n = plane_normal((s.end - in.hip).normalized(), hint);

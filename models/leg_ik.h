@@ -29,8 +29,10 @@ Quat aim(const Vec3& rest_dir, const Vec3& rest_normal, const Vec3& dir, const V
 struct LegRig {
   LegIk ik = LegIk::TwoBone;
   std::array<int, 3> joints{};
-  std::array<Vec3, 3> bone{};      // rest vectors: joint0→joint1, joint1→joint2, joint2→tip (zero for two-bone)
-  Vec3 bend_body = Vec3::UnitZ();  // the bend direction in the body's rest frame
+  // Rest vectors joint0→joint1, joint1→joint2, joint2→tip (zero for two-bone). Eigen leaves
+  // vectors uninitialised unless told.
+  std::array<Vec3, 3> bone{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  Bend bend = Bend::Forward;
   Vec3 rest_tip_from_hip = Vec3::Zero();
   double max_extension = 0.97;
 };

@@ -34,12 +34,16 @@ MassModel mass_model(const Creature& c) {
   return m;
 }
 
-motion::Vec3 center_of_mass(const MassModel& model, const motion::Poses& poses, int frame) {
+motion::Vec3 center_of_mass(const MassModel& model, const motion::Vec3* positions, const motion::Quat* rotations) {
   motion::Vec3 sum = motion::Vec3::Zero();
-  for (int j = 0; j < poses.joints; ++j) {
-    sum += model.mass_kg[j] * (poses.position(frame, j) + motion::rotate(poses.rotation(frame, j), model.local_com[j]));
+  for (size_t j = 0; j < model.mass_kg.size(); ++j) {
+    sum += model.mass_kg[j] * (positions[j] + motion::rotate(rotations[j], model.local_com[j]));
   }
   return sum / model.total_kg;
+}
+
+motion::Vec3 center_of_mass(const MassModel& model, const motion::Poses& poses, int frame) {
+  return center_of_mass(model, &poses.position(frame, 0), &poses.rotation(frame, 0));
 }
 
 }  // namespace puppetry::models

@@ -17,5 +17,7 @@ MassModel mass_model(const Creature& creature);
 
 // World centre of mass of one frame of `poses` (forward_kinematics of a motion of this creature).
 motion::Vec3 center_of_mass(const MassModel& model, const motion::Poses& poses, int frame);
+// Same, from world joint positions and rotations (one per joint).
+motion::Vec3 center_of_mass(const MassModel& model, const motion::Vec3* positions, const motion::Quat* rotations);
 
 }  // namespace puppetry::models

@@ -15,7 +15,7 @@ target_compile_definitions(cli_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT
 add_dependencies(cli_tests puppetry)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")
 
-add_executable(models_tests models/gait_test.cpp)
+add_executable(models_tests models/gait_test.cpp models/gait_options_test.cpp models/gait_physics_test.cpp)
 target_link_libraries(models_tests PRIVATE puppetry::models puppetry::metrics GTest::gtest_main)
 target_compile_definitions(models_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
