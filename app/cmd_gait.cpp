@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "metrics/gait_timing.h"
 #include "metrics/strip.h"
 #include "models/creature.h"
 #include "models/gait.h"
@@ -30,6 +31,31 @@ void add_gait_options(CLI::App* cmd, models::GaitOptions& g) {
   cmd->add_option("--step-height", g.step_height_m, "Swing height of the feet in meters (default: the gait's)");
   cmd->add_option("--fps", g.fps, "Frames per second")->capture_default_str();
   cmd->add_option("--seed", g.seed, "Seed of the small natural variation")->capture_default_str();
+}
+
+// Commanded against measured: stride frequency and duty factor as the motion core's contact
+// labels see them in the written files, averaged over the feet.
+void print_pair_summary(const models::PairSet& set, const models::PairOptions& o) {
+  const models::Creature a = models::load_creature(o.creature_a), b = models::load_creature(o.creature_b);
+  std::printf("%-6s %5s %5s  %-8s %-7s %6s %13s %13s\n", "class", "Fr", "phase", "creature", "gait", "m/s",
+              "stride Hz", "duty");
+  std::printf("%-6s %5s %5s  %-8s %-7s %6s %13s %13s\n", "", "", "", "", "", "", "asked  seen", "asked  seen");
+  for (const models::Pair& p : set.pairs) {
+    for (int k = 0; k < 2; ++k) {
+      const models::PairClip& clip = k == 0 ? p.a : p.b;
+      const models::Creature& c = k == 0 ? a : b;
+      const motion::Motion m = motion::read_bvh((std::filesystem::path(o.out_dir) / clip.file).string());
+      const metrics::GaitTiming timing = metrics::gait_timing(motion::label_contacts(m, c.roles()), m.frame_time_s);
+      double hz = 0, duty = 0;
+      for (const metrics::LimbTiming& limb : timing.limbs) {
+        hz += limb.stride_hz / timing.limbs.size();
+        duty += limb.duty_factor / timing.limbs.size();
+      }
+      const models::GaitSummary& s = clip.summary;
+      std::printf("%-6s %5.2f %5.2f  %-8s %-7s %6.2f %6.2f %6.2f %6.2f %6.2f\n", k == 0 ? p.gait_class.c_str() : "",
+                  p.froude, p.phase, clip.creature.c_str(), clip.gait.c_str(), s.speed_m_s, s.stride_hz, hz, s.duty_factor, duty);
+    }
+  }
 }
 
 }  // namespace
@@ -107,6 +133,7 @@ Runner add_pairs_command(CLI::App& app) {
         }
       }
     }
+    print_pair_summary(set, *o);
     std::printf("%zu pairs -> %s\n", set.pairs.size(), set.manifest_path.c_str());
     return kExitOk;
   };

@@ -2,3 +2,6 @@ find_package(benchmark REQUIRED)
 add_executable(bench_motion bench_motion.cpp)
 target_link_libraries(bench_motion PRIVATE puppetry::motion puppetry::models benchmark::benchmark)
 target_compile_definitions(bench_motion PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_gait bench_gait.cpp)
+target_link_libraries(bench_gait PRIVATE puppetry::models benchmark::benchmark)

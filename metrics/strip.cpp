@@ -66,8 +66,16 @@ std::string stick_strip_svg(const motion::Motion& m, const motion::Roles& roles,
   // Frames: side view seen from the creature's left, following its root, one scale for all.
   std::vector<int> shown;
   for (int k = 0; k < panels; ++k) shown.push_back(panels == 1 ? 0 : static_cast<int>(std::lround(k * (F - 1.0) / (panels - 1))));
+  // Forward is square to the left-right axis of the limbs (left minus right, crossed with up), so
+  // it does not depend on how the rig orients its root; the root's +Z when no limb has a side.
   auto forward_of = [&](int f) {
-    Vec3 fwd = motion::rotate(poses.rotation(f, 0), Vec3::UnitZ());
+    Vec3 lateral = Vec3::Zero();
+    for (const motion::Effector& e : roles.effectors) {
+      if (e.side != motion::Side::Center) lateral += (e.side == motion::Side::Left ? 1.0 : -1.0) * poses.position(f, e.joint);
+    }
+    Vec3 fwd = lateral.cross(Vec3::UnitY());
+    fwd.y() = 0;
+    if (fwd.norm() < 1e-6) fwd = motion::rotate(poses.rotation(f, 0), Vec3::UnitZ());
     fwd.y() = 0;
     return fwd.norm() > 1e-6 ? Vec3(fwd.normalized()) : Vec3(Vec3::UnitZ());
   };

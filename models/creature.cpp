@@ -7,6 +7,7 @@
 
 #include "models/builtin_skeletons.h"
 #include "motion/bvh.h"
+#include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/normalise.h"
@@ -153,6 +154,19 @@ BodyPlan parse_body_plan(const std::string& text, const std::string& origin) {
   plan.kind = r.choice(r.required(table, "kind"), "kind", kKinds);
   plan.skeleton = r.string(r.required(table, "skeleton"), "skeleton");
   plan.mass_kg = r.positive(r.required(table, "mass_kg"), "mass_kg");
+  if (const toml::node* n = table.get("rest_frame")) {
+    const std::optional<int64_t> v = n->value<int64_t>();
+    if (!v || *v < 0) throw Error(r.where(*n, "rest_frame") + ": expected a frame number (0 or more)");
+    plan.rest_frame = static_cast<int>(*v);
+  }
+  if (const toml::node* n = table.get("facing")) {
+    plan.facing = r.string(*n, "facing");
+    if (plan.facing != "+z" && plan.facing != "-z" && plan.facing != "+x" && plan.facing != "-x") {
+      throw Error(r.where(*n, "facing") + ": '" + plan.facing + "' is not one of +z, -z, +x, -x");
+    }
+  }
+  if (const toml::node* n = table.get("unit")) plan.unit = r.string(*n, "unit");
+  if (const toml::node* n = table.get("up")) plan.up = r.string(*n, "up");
   if (const toml::node* n = table.get("default_radius_m")) plan.default_radius_m = r.positive(*n, "default_radius_m");
   if (const toml::node* n = table.get("radius_m")) {
     const toml::table* radii = n->as_table();
@@ -287,6 +301,38 @@ motion::Roles Creature::roles() const {
   return out;
 }
 
+namespace {
+
+// A BVH file's skeleton in the canonical frame (meters, Y-up), resting in the plan's rest frame,
+// turned to face +Z, standing at the origin with its lowest point on the floor.
+motion::Skeleton skeleton_from_bvh(const BodyPlan& plan, const std::string& path, const std::string& origin) {
+  motion::NormaliseOptions no;
+  try {
+    if (!plan.unit.empty()) no.unit = motion::parse_unit(plan.unit);
+    if (!plan.up.empty()) no.up = motion::UpAxis::parse(plan.up);
+  } catch (const Error& e) {
+    throw Error(origin + ": " + e.what());
+  }
+  const motion::Motion m = motion::normalise(motion::read_bvh(path), no);
+  if (plan.rest_frame >= m.frame_count()) {
+    throw Error(origin + ": rest_frame " + std::to_string(plan.rest_frame) + " is past the end of " + path + " (" +
+                std::to_string(m.frame_count()) + " frames)");
+  }
+  motion::Motion rest = plan.rest_frame >= 0 ? motion::crop(m, plan.rest_frame, plan.rest_frame + 1)
+                                             : motion::rest_motion(m.skeleton, 1, m.frame_time_s);
+  const double turn = plan.facing == "-z" ? motion::kPi : plan.facing == "+x" ? -motion::kPi / 2
+                    : plan.facing == "-x" ? motion::kPi / 2 : 0;
+  rest = motion::rest_from_frame(motion::rotate_about_up(rest, turn), 0);
+  motion::Skeleton s = rest.skeleton;
+  s.joints[0].offset = motion::Vec3::Zero();
+  double lowest = 0;
+  for (const motion::Vec3& p : s.rest_positions()) lowest = std::min(lowest, p.y());
+  s.joints[0].offset.y() = -lowest;
+  return s;
+}
+
+}  // namespace
+
 Creature load_creature(const std::string& name_or_path) {
   std::string text, origin = name_or_path, base_dir;
   const std::vector<std::string> names = builtin_creature_names();
@@ -312,16 +358,7 @@ Creature load_creature(const std::string& name_or_path) {
   } else {
     std::filesystem::path bvh(plan.skeleton);
     if (bvh.is_relative() && !base_dir.empty()) bvh = std::filesystem::path(base_dir) / bvh;
-    // A BVH creature is brought to the canonical frame (meters, Y-up, on the floor), facing +Z.
-    motion::Motion m = motion::read_bvh(bvh.string());
-    motion::normalise(m, {});
-    // The rest pose stands at the origin with its lowest point on the floor (the plan assumes it
-    // faces +Z; a BVH whose rest pose faces elsewhere needs a rotated copy).
-    skeleton = m.skeleton;
-    skeleton.joints[0].offset = motion::Vec3::Zero();
-    double lowest = 0;
-    for (const motion::Vec3& p : skeleton.rest_positions()) lowest = std::min(lowest, p.y());
-    skeleton.joints[0].offset.y() = -lowest;
+    skeleton = skeleton_from_bvh(plan, bvh.string(), origin);
   }
   return make_creature(std::move(plan), std::move(skeleton), origin);
 }

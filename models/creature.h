@@ -47,6 +47,11 @@ struct BodyPlan {
   std::string name, description;
   BodyKind kind = BodyKind::Biped;
   std::string skeleton;             // "builtin:NAME" or a BVH path (relative paths: to the TOML file)
+  // BVH skeletons only: the frame whose pose is the standing rest pose (-1: the file's zero pose),
+  // the way it faces in that frame after normalising ("+z", "-z", "+x", "-x"), and the file's
+  // length unit and up axis when detection should be overridden (empty: detected).
+  int rest_frame = -1;
+  std::string facing = "+z", unit, up;
   double mass_kg = 0;
   double default_radius_m = 0.03;
   std::map<std::string, double> radius_m;  // per joint: the radius of the segment from it to its children

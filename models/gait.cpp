@@ -58,6 +58,7 @@ struct Rig {
   std::vector<double> anchor_height;   // per leg: height of the IK target above the ground point
   std::vector<Vec3> toe_from_anchor;   // per leg: rest vector from a two-bone leg's ankle to its foot's lowest point
   std::vector<int> leg_of_joint;       // joint → leg whose first joint it is, or -1
+  std::vector<int> leg_of_tip;         // joint → leg whose tip it is (a foot below a three-segment leg), or -1
   std::vector<int> spine;              // root-side first, the joints between the root and the neck
   std::vector<int> head_chain;         // neck first
   std::vector<int> tail_chain;         // base first
@@ -79,6 +80,7 @@ Rig make_rig(const Creature& c) {
   const std::vector<Vec3> rest = s.rest_positions();
   rig.root_height = rest[0].y();
   rig.leg_of_joint.assign(s.joint_count(), -1);
+  rig.leg_of_tip.assign(s.joint_count(), -1);
   for (size_t i = 0; i < c.legs.size(); ++i) {
     rig.legs.push_back(make_leg_rig(c, static_cast<int>(i)));
     const Vec3 anchor = rest[c.legs[i].tip];
@@ -94,6 +96,7 @@ Rig make_rig(const Creature& c) {
     for (int p : below) toe = rest[p].y() < toe.y() ? rest[p] : toe;
     rig.toe_from_anchor.push_back(toe - anchor);
     rig.leg_of_joint[c.legs[i].joints[0]] = static_cast<int>(i);
+    if (c.plan.legs[i].ik != LegIk::TwoBone && c.legs[i].tip < s.joint_count()) rig.leg_of_tip[c.legs[i].tip] = static_cast<int>(i);
   }
   const motion::Roles roles = c.roles();
   if (const motion::Effector* head = roles.find(motion::Role::Head)) {
@@ -321,6 +324,10 @@ class Poser {
         for (int k = 0; k < 3; ++k) local[rig_.legs[leg].joints[k]] = out.local[k];
         reached = reached && (out.reached || !f.planted);
       }
+      // A foot hanging below a three-segment leg's tip stays level, as a two-bone leg's does.
+      if (rig_.leg_of_tip[j] >= 0 && solve_legs) {
+        local[j] = motion::mul(motion::conjugate(world_rot_[parent]), rot_y(feet[rig_.leg_of_tip[j]].yaw_rad));
+      }
       world_rot_[j] = motion::mul(world_rot_[parent], local[j]);
     }
     return reached;
@@ -488,7 +495,8 @@ GaitResult generate_gait(const Creature& c, const GaitOptions& o) {
   }
   const Rig rig = make_rig(c);
   const double pad = g.stepping ? 3 / r.stride_hz : 1;
-  const BodyPath path(o, r.speed, -pad, o.seconds + pad);
+  // A stop leaves a stride and a bit for the last feet to land on their final footholds.
+  const BodyPath path(o, r.speed, g.stepping ? 0.3 + 1.2 / r.stride_hz : 0, -pad, o.seconds + pad);
   std::vector<FootTrack> tracks;
   for (size_t i = 0; i < c.legs.size(); ++i) {
     tracks.emplace_back(plan_stances(g, o, path, static_cast<int>(i), rig.neutral[i], r.stride_hz, r.duty, r.stride_m, r.leg_m),
@@ -502,22 +510,32 @@ GaitResult generate_gait(const Creature& c, const GaitOptions& o) {
   const int J = c.skeleton.joint_count();
   Poser poser(c, rig, r, o);
   std::vector<Quat> local(J);
-  std::vector<BodyPose> bodies(frames);
   std::vector<std::vector<FootState>> feet(frames, std::vector<FootState>(c.legs.size()));
-  // Pass 1: body and feet per frame, and how high the body may stand so planted feet stay in reach.
+  // Pass 1: body and feet per frame, and how far the body must sink so every foot stays in reach.
+  // Sinking moves the shoulder blades (they follow the feet), so the check runs again on the
+  // lowered body until nothing is out of reach.
   const bool balance = g.gait_class == GaitClass::Sit && c.plan.kind == BodyKind::Biped;
   const MassModel mass = mass_model(c);
-  std::vector<double> lean(frames, kUnset);
-  std::vector<double> lift(frames);
+  std::vector<double> lean(frames, kUnset), lowered(frames, 0.0), lift(frames);
   for (int f = 0; f < frames; ++f) {
     const double t = f * dt;
     for (size_t i = 0; i < tracks.size(); ++i) feet[f][i] = tracks[i].at(t);
     if (balance) lean[f] = balanced_trunk_lean(poser, mass, rig, t, path, feet[f], local);
-    bodies[f] = poser.body(t, path, local, lean[f]);
-    poser.pose(bodies[f], local, feet[f], false);
-    lift[f] = std::min(0.0, poser.max_root_lift(feet[f]));
   }
-  const std::vector<double> lowered = smooth_below(lift, std::max(1, static_cast<int>(std::lround(0.08 * o.fps))));
+  const int half_window = std::max(1, static_cast<int>(std::lround(0.08 * o.fps)));
+  for (int round = 0; round < 4; ++round) {
+    bool sink = false;
+    for (int f = 0; f < frames; ++f) {
+      BodyPose body = poser.body(f * dt, path, local, lean[f]);
+      body.root.y() += lowered[f];
+      poser.pose(body, local, feet[f], false);
+      lift[f] = std::min(0.0, poser.max_root_lift(feet[f]));
+      sink = sink || lift[f] < -1e-6;
+    }
+    if (!sink) break;
+    const std::vector<double> more = smooth_below(lift, half_window);
+    for (int f = 0; f < frames; ++f) lowered[f] += more[f];
+  }
   // Pass 2: the final pose with the legs solved.
   for (int f = 0; f < frames; ++f) {
     const double t = f * dt;

@@ -33,12 +33,12 @@ double seeded_noise(uint64_t seed, uint64_t a, uint64_t b) {
   return static_cast<double>(h >> 11) * (2.0 / 9007199254740992.0) - 1.0;
 }
 
-BodyPath::BodyPath(const GaitOptions& o, double speed_m_s, double t_min_s, double t_max_s)
+BodyPath::BodyPath(const GaitOptions& o, double speed_m_s, double settle_s, double t_min_s, double t_max_s)
     : t_min_s_(t_min_s), start_(o.start), stop_(o.stop) {
   const double moving_s = o.seconds;
   // Ramps take a second or a third of the clip; a stop leaves time for the feet to settle.
   ramp_s_ = std::min(1.0, moving_s / 3);
-  stop_at_s_ = stop_ ? o.seconds - std::min(0.8, moving_s / 4) : t_max_s;
+  stop_at_s_ = stop_ ? o.seconds - std::min(settle_s, moving_s / 3) : t_max_s;
   dt_s_ = 1.0 / (8 * o.fps);
   const int n = static_cast<int>(std::ceil((t_max_s - t_min_s) / dt_s_)) + 2;
   positions_.assign(n, Vec3::Zero());
@@ -107,8 +107,15 @@ std::vector<Stance> plan_stances(const GaitSpec& spec, const GaitOptions& o, con
     }
     stances.push_back(s);
   }
-  // Standing still before a start or after a stop: the foot stays down from or to the clip's edge.
-  if (o.start && !stances.empty()) stances.front().on_s = std::min(stances.front().on_s, -1e9);
+  // Standing still before a start: the foot is down at t = 0 and first lifts after it (a step
+  // planned to begin earlier joins the standing stance). After a stop it stays down to the end.
+  if (o.start && !stances.empty()) {
+    stances.front().on_s = std::min(stances.front().on_s, -1e9);
+    while (stances.size() > 1 && stances.front().off_s < 0) {
+      stances.front().off_s = stances[1].off_s;
+      stances.erase(stances.begin() + 1);
+    }
+  }
   if (o.stop && !stances.empty()) stances.back().off_s = std::max(stances.back().off_s, 1e9);
   return stances;
 }

@@ -11,9 +11,10 @@ using motion::Vec3;
 
 // Speed profile, heading and position on the floor of the body, sampled finely and interpolated.
 // Before a start and after a stop the body stands still; without them it moves on at constant speed.
+// A stop leaves `settle_s` at the end for the feet to come down.
 class BodyPath {
  public:
-  BodyPath(const GaitOptions& options, double speed_m_s, double t_min_s, double t_max_s);
+  BodyPath(const GaitOptions& options, double speed_m_s, double settle_s, double t_min_s, double t_max_s);
   double speed_factor(double t_s) const;  // 0 standing … 1 at full speed
   Vec3 position(double t_s) const;        // on the floor (y = 0); position(0) = origin
   double heading_rad(double t_s) const;   // heading(0) = 0, facing +Z

@@ -69,7 +69,6 @@ std::string summary_json(const GaitSummary& s, int indent) { return summary_to_j
 PairSet write_pairs(const PairOptions& o, const std::function<void(const std::string&)>& progress) {
   o.validate();
   const Creature a = load_creature(o.creature_a), b = load_creature(o.creature_b);
-  std::filesystem::create_directories(o.out_dir);
   PairSet set;
   nlohmann::json manifest;
   manifest["version"] = 1;
@@ -77,18 +76,26 @@ PairSet write_pairs(const PairOptions& o, const std::function<void(const std::st
   manifest["correspondence"] =
       "same gait class, Froude number, phase at t = 0 and duration; gait phase at time t is phase + stride_hz * t";
   manifest["pairs"] = nlohmann::json::array();
+  // Every gait resolves for both creatures before anything is written.
+  std::vector<std::pair<const GaitSpec*, const GaitSpec*>> gaits;
   for (const std::string& gait : o.gaits) {
     const GaitSpec& ga = find_gait(a.plan.kind, gait);
-    const GaitSpec& gb = find_gait(b.plan.kind, gait_class_name(ga.gait_class) == gait ? gait : gait_class_name(ga.gait_class));
+    gaits.push_back({&ga, &find_gait(b.plan.kind, gait_class_name(ga.gait_class))});
+  }
+  std::filesystem::create_directories(o.out_dir);
+  for (const auto& [ga_ptr, gb_ptr] : gaits) {
+    const GaitSpec &ga = *ga_ptr, &gb = *gb_ptr;
+    // Standing gaits have no speed or phase: one pair each.
     const std::vector<double> froudes = o.froudes.empty() || !ga.stepping ? std::vector<double>{ga.froude} : o.froudes;
+    const std::vector<double> phases = ga.stepping ? o.phases : std::vector<double>{0};
     for (double froude : froudes) {
-      for (double phase : o.phases) {
+      for (double phase : phases) {
         Pair pair;
         pair.gait_class = gait_class_name(ga.gait_class);
         pair.froude = froude;
         pair.phase = phase;
         pair.seconds = o.seconds;
-        const std::string stem = pair.gait_class + "_fr" + fixed(froude, 2) + "_ph" + fixed(phase, 2);
+        const std::string stem = ga.stepping ? "_fr" + fixed(froude, 2) + "_ph" + fixed(phase, 2) : "";
         for (int k = 0; k < 2; ++k) {
           const Creature& c = k == 0 ? a : b;
           GaitOptions go;
@@ -102,7 +109,7 @@ PairSet write_pairs(const PairOptions& o, const std::function<void(const std::st
           PairClip& clip = k == 0 ? pair.a : pair.b;
           clip.creature = c.plan.name;
           clip.gait = go.gait;
-          clip.file = c.plan.name + "_" + stem + ".bvh";
+          clip.file = c.plan.name + "_" + go.gait + stem + ".bvh";
           clip.summary = g.summary;
           motion::write_bvh(g.motion, (std::filesystem::path(o.out_dir) / clip.file).string());
         }

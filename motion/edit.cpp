@@ -294,4 +294,31 @@ Motion change_basis(const Motion& m, const Mat3& r) {
   return out;
 }
 
+Motion rest_from_frame(const Motion& m, int frame) {
+  if (frame < 0 || frame >= m.frame_count()) {
+    throw Error("rest frame " + std::to_string(frame) + " is not in a motion of " + std::to_string(m.frame_count()) + " frames");
+  }
+  const int J = m.joint_count();
+  std::vector<Quat> rest_world(J);  // world rotation of every joint in `frame`
+  for (int j = 0; j < J; ++j) {
+    const int p = m.skeleton.joints[j].parent;
+    rest_world[j] = p < 0 ? m.rotation(frame, j) : mul(rest_world[p], m.rotation(frame, j));
+  }
+  Motion out = m;
+  for (int j = 1; j < J; ++j) {
+    const Quat& parent = rest_world[m.skeleton.joints[j].parent];
+    out.skeleton.joints[j].offset = rotate(parent, m.skeleton.joints[j].offset);
+    for (int f = 0; f < m.frame_count(); ++f) out.translation(f, j) = rotate(parent, m.translation(f, j));
+  }
+  for (EndSite& e : out.skeleton.end_sites) e.offset = rotate(rest_world[e.parent], e.offset);
+  for (int f = 0; f < m.frame_count(); ++f) {
+    for (int j = 0; j < J; ++j) {
+      const int p = m.skeleton.joints[j].parent;
+      const Quat local = mul(m.rotation(f, j), conjugate(rest_world[j]));
+      out.rotation(f, j) = normalize(p < 0 ? local : mul(rest_world[p], local));
+    }
+  }
+  return out;
+}
+
 }  // namespace puppetry::motion

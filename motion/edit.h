@@ -38,5 +38,9 @@ Motion remove_joints(const Motion& motion, const std::vector<std::string>& names
 Motion rescale(const Motion& motion, double factor);
 // Change of basis: every world point p becomes R p (offsets, translations and rotations rotated).
 Motion change_basis(const Motion& motion, const Mat3& rotation);
+// The same animation on a skeleton whose rest pose (all rotations identity) is frame `frame`'s
+// pose: offsets turn into that frame's directions, rotations become relative to it. For rigs
+// whose zero pose is not a pose at all (bones exported along their local +Y).
+Motion rest_from_frame(const Motion& motion, int frame);
 
 }  // namespace puppetry::motion

@@ -1,18 +1,34 @@
 #!/usr/bin/env bash
-# Sets up (packages + Release build) and runs the main job on the built-in sample, and on the
-# shared mocap when it is there. Usage: scripts/demo.sh
+# Sets up (packages + Release build) and runs the main job: a small built-in data set of matched
+# human and dog gaits (BVH, stick-figure strips, manifest) with its summary, a few more creatures
+# and gaits, and the shared mocap when it is there. Usage: scripts/demo.sh
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/setup.sh" "$top/build" >/dev/null
 puppetry="$top/build/app/puppetry"
 out="$top/out/demo"
+rm -rf "$out"
 mkdir -p "$out"
-"$puppetry" info builtin:walk
-"$puppetry" convert builtin:walk -o "$out/walk.bvh"
-"$puppetry" convert builtin:walk --mirror --fps 30 -o "$out/walk_mirrored_30fps.bvh"
-"$puppetry" convert builtin:walk -o "$out/walk_positions.csv"
+"$puppetry" creature list
+echo
+echo "== built-in data set: human and dog, matched by gait class, Froude number and phase"
+"$puppetry" pairs --a human --b dog --gaits walk,trot,run,idle,sit --froude 0.2,0.45 --phase 0,0.5 \
+  --seconds 8 --strips -o "$out/dataset"
+echo
+echo "== more: a hexapod tripod, a turning dog that starts and stops, a biped from standing"
+"$puppetry" gait --creature hexapod --gait tripod --seconds 6 -o "$out/hexapod_tripod.bvh" --strip "$out/hexapod_tripod.svg"
+"$puppetry" gait --creature dog --gait walk --yaw-rate 30 --start --stop --seconds 10 -o "$out/dog_turn.bvh" \
+  --strip "$out/dog_turn.svg" --summary "$out/dog_turn.json"
+"$puppetry" gait --creature human --gait jog --start --seconds 6 -o "$out/human_jog_start.bvh" --strip "$out/human_jog_start.svg"
+"$puppetry" info "$out/dataset/dog_trot_fr0.45_ph0.00.bvh"
 data=${PUPPETRY_DATA:-$top/../shared/data}
 if [ -d "$data" ]; then
+  echo
+  echo "== shared mocap: the motion core on real clips, and a creature described from a BVH file"
   "$puppetry" info "$data/cmu-cgspeed-mb/02_01.bvh" "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh"
+  sed "s|^skeleton = .*|skeleton = \"$data/mesh2motion-cc0/bvh/fox_Rest_Pose.bvh\"|" \
+    "$top/models/creatures/examples/fox.toml" > "$out/fox.toml"
+  "$puppetry" gait --creature "$out/fox.toml" --gait trot --seconds 6 -o "$out/fox_trot.bvh" --strip "$out/fox_trot.svg"
+  "$puppetry" strip "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_D1_047z.svg"
 fi
-echo "demo outputs in $out" >&2
+echo "demo outputs in $out (open the .svg strips in a browser)" >&2

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 add_executable(motion_tests
   motion/quat_test.cpp motion/bvh_test.cpp motion/bvh_malformed_test.cpp motion/fk_test.cpp motion/edit_test.cpp
@@ -15,8 +16,9 @@ target_compile_definitions(cli_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT
 add_dependencies(cli_tests puppetry)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")
 
-add_executable(models_tests models/gait_test.cpp models/gait_options_test.cpp models/gait_physics_test.cpp)
-target_link_libraries(models_tests PRIVATE puppetry::models puppetry::metrics GTest::gtest_main)
+add_executable(models_tests models/creature_test.cpp models/gait_test.cpp models/gait_options_test.cpp models/gait_physics_test.cpp
+  models/pairs_test.cpp)
+target_link_libraries(models_tests PRIVATE puppetry::models puppetry::metrics nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(models_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(models_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

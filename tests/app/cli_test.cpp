@@ -140,3 +140,89 @@ TEST(CliShared, CsvPositionsAgreeWithIndependentFkOnEveryFile) {
   }
   fs::remove(csv);
 }
+
+TEST(CliCreatures, ListAndShow) {
+  const Result list = run("creature list");
+  ASSERT_EQ(list.status, 0) << list.err;
+  for (const char* name : {"human", "dog", "hexapod"}) EXPECT_NE(list.out.find(name), std::string::npos);
+  const Result dog = run("creature show dog");
+  ASSERT_EQ(dog.status, 0) << dog.err;
+  EXPECT_NE(dog.out.find("pantograph"), std::string::npos);
+  EXPECT_NE(dog.out.find("gallop"), std::string::npos);
+  const Result toml = run("creature show dog --toml");
+  EXPECT_NE(toml.out.find("kind = \"quadruped\""), std::string::npos);
+  const Result unknown = run("creature show unicorn");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("unknown creature 'unicorn'"), std::string::npos) << unknown.err;
+}
+
+TEST(CliGait, WritesClipStripAndSummary) {
+  const std::string bvh = tmp("trot.bvh"), svg = tmp("trot.svg"), json = tmp("trot.json");
+  const Result r = run("gait --creature dog --gait trot --froude 0.4 --seconds 3 --phase 0.25 -o " + bvh + " --strip " + svg +
+                       " --summary " + json);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("dog trot"), std::string::npos) << r.out;
+  const Result info = run("info --json " + bvh);
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_EQ(json_number(info.out, "joints"), 21);
+  EXPECT_EQ(json_number(info.out, "frames"), 180);
+  std::ifstream s(svg);
+  const std::string text((std::istreambuf_iterator<char>(s)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.rfind("<svg", 0), 0u);
+  EXPECT_NE(text.find("<polyline"), std::string::npos);
+  std::ifstream j(json);
+  const std::string summary((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+  EXPECT_NEAR(json_number(summary, "froude"), 0.4, 1e-9);
+  EXPECT_NEAR(json_number(summary, "phase"), 0.25, 1e-9);
+  for (const std::string& f : {bvh, svg, json}) fs::remove(f);
+}
+
+TEST(CliGait, ImpossibleRequestsExitTwoAndWriteNothing) {
+  const std::string out = tmp("never.bvh");
+  fs::remove(out);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"gait --creature unicorn -o " + out, "unknown creature"},
+      {"gait --creature dog --froude -1 -o " + out, "froude"},
+      {"gait --creature dog --froude 0.3 --speed 1 -o " + out, "not both"},
+      {"gait --creature human --gait gallop -o " + out, "walk, jog, run, idle, sit"},
+      {"gait --creature dog --seconds 0 -o " + out, "seconds"},
+      {"gait --creature dog -o " + tmp("never.txt"), ".bvh"},
+  };
+  for (const auto& [args, words] : cases) {
+    const Result r = run(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  const std::string plan = tmp("broken.toml");
+  std::ofstream(plan) << "name = \"x\"\nkind = \"biped\"\nskeleton = \"builtin:human\"\nmass_kg = [\n";
+  const Result r = run("gait --creature " + plan + " -o " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(plan + ":"), std::string::npos) << r.err;
+  fs::remove(plan);
+}
+
+TEST(CliGait, PairsWriteAManifestAndASummary) {
+  const std::string dir = tmp("pairs");
+  fs::remove_all(dir);
+  const Result r = run("pairs --a human --b dog --gaits walk,trot --froude 0.3 --seconds 2 --strips -o " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir + "/manifest.json"));
+  EXPECT_TRUE(fs::exists(dir + "/human_jog_fr0.30_ph0.00.bvh"));
+  EXPECT_TRUE(fs::exists(dir + "/dog_trot_fr0.30_ph0.00.svg"));
+  EXPECT_NE(r.out.find("2 pairs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("jog"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
+TEST(CliGait, BuiltinMotionsAndStripsOfAnyClip) {
+  const Result info = run("info builtin:hexapod-tripod");
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("20 joints"), std::string::npos);
+  EXPECT_EQ(run("info builtin:cat-walk").status, 2);
+  const std::string svg = tmp("strip.svg");
+  ASSERT_EQ(run("strip builtin:dog-gallop -o " + svg + " --panels 4").status, 0);
+  EXPECT_TRUE(fs::exists(svg));
+  fs::remove(svg);
+  EXPECT_EQ(run("strip builtin:dog-gallop -o " + tmp("strip.png")).status, 2);
+}

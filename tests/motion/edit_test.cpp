@@ -120,6 +120,18 @@ TEST(Edit, RescaleAndChangeBasisTransformEveryPoint) {
   EXPECT_THROW(rescale(m, 0), Error);
 }
 
+TEST(Edit, RestFromFrameKeepsEveryPoseAndRestsInThatFrame) {
+  const Motion m = puppetry::test::human_walk();
+  const Motion r = rest_from_frame(m, 37);
+  EXPECT_LT(worst_point_error(forward_kinematics(m), forward_kinematics(r)), 1e-9);
+  for (int j = 0; j < r.joint_count(); ++j) EXPECT_LT(angle_between(r.rotation(37, j), Quat{}), 1e-9);
+  // The new rest pose is frame 37 with the root at the rest offset.
+  Motion still = rest_motion(r.skeleton, 1, r.frame_time_s);
+  still.translation(0, 0) = m.root_position(37);
+  EXPECT_LT(worst_point_error(forward_kinematics(still), forward_kinematics(crop(m, 37, 38))), 1e-9);
+  EXPECT_THROW(rest_from_frame(m, m.frame_count()), Error);
+}
+
 TEST(EditShared, MirrorOnRealDogIsAnInvolutionAndKeepsItsSize) {
   REQUIRE_SHARED_DATA();
   const Motion m = read_bvh(puppetry::test::shared_file("mann-dog/bvh/D1_047z_KAN01_004.bvh"));
