@@ -130,7 +130,9 @@ TEST(CliShared, CsvPositionsAgreeWithIndependentFkOnEveryFile) {
       std::getline(s, y, ',');
       std::getline(s, z, ',');
       const int f = std::stoi(frame), point = static_cast<int>(rows % ref.points);
-      if (point < static_cast<int>(ref.joint_names.size())) ASSERT_EQ(joint, ref.joint_names[point]);
+      if (point < static_cast<int>(ref.joint_names.size())) {
+        ASSERT_EQ(joint, ref.joint_names[point]);
+      }
       const Eigen::Vector3d expected = scale * ref.frames[f][point] + Eigen::Vector3d(0, ground, 0);
       worst = std::max(worst, (Eigen::Vector3d(std::stod(x), std::stod(y), std::stod(z)) - expected).norm());
       ++rows;
