@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   const Runner gait = add_gait_command(app);
   const Runner pairs = add_pairs_command(app);
   const Runner strip = add_strip_command(app);
+  const Runner model = add_model_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("gait")) return gait();
     if (app.got_subcommand("pairs")) return pairs();
     if (app.got_subcommand("strip")) return strip();
+    if (app.got_subcommand("model")) return model();
   } catch (const puppetry::motion::Error& e) {
     std::fprintf(stderr, "puppetry: %s\n", e.what());
     return kExitBadInput;

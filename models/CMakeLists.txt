@@ -10,7 +10,7 @@ endforeach()
 configure_file(builtin_plans.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_plans.cpp @ONLY)
 
 add_library(puppetry_models
-  builtin_skeletons.cpp creature.cpp gait.cpp gait_path.cpp gait_table.cpp leg_ik.cpp mass.cpp pairs.cpp
+  builtin_skeletons.cpp creature.cpp gait.cpp gait_path.cpp gait_table.cpp leg_ik.cpp mass.cpp mjcf.cpp pairs.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_plans.cpp)
 add_library(puppetry::models ALIAS puppetry_models)
 set_target_properties(puppetry_models PROPERTIES EXPORT_NAME models OUTPUT_NAME puppetry_models)

@@ -318,7 +318,12 @@ class Poser {
         in.target = f.ground + Vec3(0, rig_.anchor_height[leg], 0) + motion::rotate(level, toe) - motion::rotate(in.foot_world, toe);
         if (c_.plan.legs[leg].ik == LegIk::Pantograph && p.sit > 0 && c_.plan.legs[leg].role == motion::Role::Hindlimb) {
           in.distal_blend = p.sit;  // sitting: the metatarsus lies down, the hock near the floor
-          in.distal_dir = motion::rotate(rot_y(f.yaw_rad), Vec3(0, -0.15, 1).normalized());
+          // Lying nearly flat, but high enough at the hock that the whole segment (its radius
+          // thick) stays clear of the floor.
+          const LegRig& rig = rig_.legs[leg];
+          const double clear = 2.5 * c_.plan.segment_radius_m(c_.skeleton.joints[rig.joints[2]].name) + 0.005;
+          const double tilt = std::asin(std::min(0.9, clear / std::max(1e-6, rig.bone[2].norm())));
+          in.distal_dir = motion::rotate(rot_y(f.yaw_rad), Vec3(0, -std::sin(tilt), std::cos(tilt)));
         }
         const LegSolveOutput out = solve_leg(rig_.legs[leg], in);
         for (int k = 0; k < 3; ++k) local[rig_.legs[leg].joints[k]] = out.local[k];

@@ -228,3 +228,21 @@ TEST(CliGait, BuiltinMotionsAndStripsOfAnyClip) {
   fs::remove(svg);
   EXPECT_EQ(run("strip builtin:dog-gallop -o " + tmp("strip.png")).status, 2);
 }
+
+TEST(CliModel, WritesTheMujocoModelOfACreatureOrAClip) {
+  const std::string xml = tmp("dog.xml");
+  const Result dog = run("model --creature dog -o " + xml);
+  ASSERT_EQ(dog.status, 0) << dog.err;
+  EXPECT_NE(dog.out.find("21 bodies, 60 hinges, 4 feet, 25.00 kg"), std::string::npos) << dog.out;
+  std::ifstream f(xml);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<freejoint name=\"root\"/>"), std::string::npos);
+  EXPECT_NE(text.find("biastype=\"affine\""), std::string::npos);
+  const Result clip = run("model builtin:human-walk -o " + xml);
+  ASSERT_EQ(clip.status, 0) << clip.err;
+  EXPECT_NE(clip.out.find("2 feet"), std::string::npos) << clip.out;
+  EXPECT_EQ(run("model -o " + xml).status, 2);
+  EXPECT_EQ(run("model --creature dog -o " + tmp("dog.mjcf")).status, 2);
+  EXPECT_EQ(run("model --creature dog --timestep 0 -o " + xml).status, 2);
+  fs::remove(xml);
+}

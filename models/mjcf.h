@@ -1,0 +1,64 @@
+// MuJoCo models as MJCF text (MuJoCo 2.2.2 has no mjSpec), from a creature or from any skeleton
+// with its roles. Puppetry is Y-up facing +Z; MuJoCo is Z-up: the model faces +X with its left
+// toward +Y. to_mujoco() is the one place that converts.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "models/creature.h"
+#include "motion/motion.h"
+#include "motion/roles.h"
+
+namespace puppetry::models {
+
+// What a physical model needs: the skeleton (canonical frame, rest pose standing on y = 0), which
+// joints are feet, how thick each segment is, the total mass and the joint limits.
+struct BodySpec {
+  std::string name;
+  motion::Skeleton skeleton;
+  std::vector<int> feet;              // joints whose subtree touches the ground
+  std::vector<bool> flat_feet;        // per foot: a sole from under the joint to the toe tip (else a paw sphere)
+  std::vector<double> radius_m;       // per joint
+  double mass_kg = 0;
+  std::map<std::string, JointLimit> limits;
+};
+BodySpec body_spec(const Creature& creature);
+// For any skeleton without a body plan: feet from the roles, radii from bone lengths, and the
+// mass of that volume at `density_kg_m3`. `rest` must be canonical (normalise()) and stand at rest.
+BodySpec body_spec(const motion::Skeleton& rest, const motion::Roles& roles, double density_kg_m3 = 1000);
+
+struct MjcfOptions {
+  double timestep_s = 0.002;
+  double friction = 0.9;
+  double stiffness = 12;        // PD stiffness: this × (subtree weight × lever) per radian
+  double damping_ratio = 1.0;   // of critical, from the subtree's inertia about the joint
+};
+
+struct MjcfHinge {
+  int joint = -1;           // skeleton joint
+  int axis = 0;             // 0 x, 1 y, 2 z of the joint's local (Y-up) frame
+  int order = 0;            // position of this axis in the joint's rotation order
+  std::string name;
+};
+
+struct MjcfModel {
+  std::string xml;
+  std::vector<MjcfHinge> hinges;      // qpos[7 + i], dof 6 + i, actuator i
+  std::vector<std::string> bodies;    // per skeleton joint
+  std::vector<std::string> sole_sites;  // per foot of the spec
+  double mass_kg = 0;                 // total of the geoms, as MuJoCo will compute it
+  int nq() const { return 7 + static_cast<int>(hinges.size()); }
+};
+MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& options = {});
+
+// Y-up, facing +Z → Z-up, facing +X.
+motion::Vec3 to_mujoco(const motion::Vec3& v);
+motion::Quat to_mujoco(const motion::Quat& q);
+motion::Vec3 from_mujoco(const motion::Vec3& v);
+
+// qpos for every frame of a motion of the spec's skeleton, [frame * nq + i]: the root as a free
+// joint (position, wxyz), then hinge angles in radians, continuous over time.
+std::vector<double> motion_qpos(const motion::Motion& motion, const MjcfModel& model);
+
+}  // namespace puppetry::models

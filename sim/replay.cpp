@@ -1,0 +1,44 @@
+#include "sim/replay.h"
+
+#include <algorithm>
+
+namespace puppetry::sim {
+
+ReplayTrace kinematic_replay(const Creature& c, const motion::Motion& motion) {
+  const mjModel* m = c.model.get();
+  DataPtr d(mj_makeData(m));
+  const std::vector<double> qpos = models::motion_qpos(motion, c.mjcf);
+  ReplayTrace t;
+  t.frames = motion.frame_count();
+  t.feet = static_cast<int>(c.sole_site.size());
+  t.frame_time_s = motion.frame_time_s;
+  t.penetration_m.assign(t.frames, 0);
+  t.deepest_body.assign(t.frames, -1);
+  t.sole_height_m.assign(static_cast<size_t>(t.frames) * t.feet, 0);
+  t.sole_touch.assign(static_cast<size_t>(t.frames) * t.feet, 0);
+  t.other_touch.assign(t.frames, 0);
+  std::vector<int> joint_of_body(m->nbody, -1);
+  for (size_t j = 0; j < c.body_of_joint.size(); ++j) joint_of_body[c.body_of_joint[j]] = static_cast<int>(j);
+  for (int f = 0; f < t.frames; ++f) {
+    std::copy(qpos.begin() + static_cast<size_t>(f) * m->nq, qpos.begin() + static_cast<size_t>(f + 1) * m->nq, d->qpos);
+    mj_kinematics(m, d.get());
+    mj_comPos(m, d.get());
+    mj_collision(m, d.get());
+    for (int k = 0; k < t.feet; ++k) t.sole_height_m[static_cast<size_t>(f) * t.feet + k] = d->site_xpos[3 * c.sole_site[k] + 2];
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& con = d->contact[i];
+      if (con.geom1 != c.floor_geom && con.geom2 != c.floor_geom) continue;
+      const int geom = con.geom1 == c.floor_geom ? con.geom2 : con.geom1;
+      const auto sole = std::find(c.sole_geom.begin(), c.sole_geom.end(), geom);
+      if (sole != c.sole_geom.end()) t.sole_touch[static_cast<size_t>(f) * t.feet + (sole - c.sole_geom.begin())] = 1;
+      else t.other_touch[f] = 1;
+      if (-con.dist > t.penetration_m[f]) {
+        t.penetration_m[f] = -con.dist;
+        t.deepest_body[f] = joint_of_body[m->geom_bodyid[geom]];
+      }
+    }
+  }
+  return t;
+}
+
+}  // namespace puppetry::sim

@@ -1,0 +1,24 @@
+// Kinematic replay: a motion's poses set on the MuJoCo model frame by frame, collisions only, to
+// measure contacts and penetration against the real collision shapes.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "sim/model.h"
+
+namespace puppetry::sim {
+
+struct ReplayTrace {
+  int frames = 0, feet = 0;
+  double frame_time_s = 0;
+  std::vector<double> penetration_m;    // per frame: deepest any geom is in the floor (0 when none)
+  std::vector<int> deepest_body;        // per frame: the skeleton joint whose geom that is (-1: none)
+  std::vector<double> sole_height_m;    // [frame * feet + foot]: height of the sole site above the floor
+  std::vector<uint8_t> sole_touch;      // [frame * feet + foot]: the sole geom touches the floor
+  std::vector<uint8_t> other_touch;     // per frame: a geom other than a sole touches the floor
+};
+
+// `motion` must be of the creature's skeleton, canonical (meters, Y-up).
+ReplayTrace kinematic_replay(const Creature& creature, const motion::Motion& motion);
+
+}  // namespace puppetry::sim

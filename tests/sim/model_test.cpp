@@ -1,0 +1,118 @@
+// MuJoCo models from skeletons: they compile, weigh what the plan says, reproduce the motion's FK,
+// load in MuJoCo's own tools, and replay motions against the floor.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "../test_data.h"
+#include "models/creature.h"
+#include "models/gait.h"
+#include "motion/bvh.h"
+#include "motion/edit.h"
+#include "motion/normalise.h"
+#include "sim/model.h"
+#include "sim/replay.h"
+
+namespace puppetry {
+namespace {
+
+namespace fs = std::filesystem;
+
+motion::Motion gait(const std::string& creature, const std::string& name, double seconds = 4) {
+  models::GaitOptions o;
+  o.gait = name;
+  o.seconds = seconds;
+  return models::generate_gait(models::load_creature(creature), o).motion;
+}
+
+std::string run_command(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  ::pclose(p);
+  return out;
+}
+
+class BuiltinModel : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BuiltinModel, CompilesWeighsRightAndMatchesTheMotion) {
+  const models::Creature c = models::load_creature(GetParam());
+  const sim::Creature s = sim::Creature::build(models::body_spec(c));
+  EXPECT_NEAR(mj_getTotalmass(s.model.get()), c.plan.mass_kg, 1e-5 * c.plan.mass_kg);
+  EXPECT_EQ(s.sole_site.size(), c.legs.size());
+  for (int g : s.sole_geom) EXPECT_GE(g, 0);
+  const std::string name = models::find_gait(c.plan.kind, "walk").name;
+  const motion::Motion m = gait(GetParam(), name);
+  for (int frame : {0, 37, 150}) sim::check_model_matches_motion(s, m, frame);
+  // Standing at rest on the floor: soles touch it, nothing else does, nothing sinks.
+  const sim::ReplayTrace t = sim::kinematic_replay(s, motion::rest_motion(c.skeleton, 1, 1.0 / 60));
+  EXPECT_LT(t.penetration_m[0], 1e-6);
+  EXPECT_FALSE(t.other_touch[0]);
+  for (int k = 0; k < t.feet; ++k) EXPECT_NEAR(t.sole_height_m[k], 0, 1e-6);
+}
+
+TEST_P(BuiltinModel, LoadsInMujocoTestxml) {
+  const models::Creature c = models::load_creature(GetParam());
+  const std::string path = (fs::temp_directory_path() / ("puppetry_" + GetParam() + ".xml")).string();
+  std::ofstream(path) << models::make_mjcf(models::body_spec(c)).xml;
+  const std::string out = run_command("mujoco-testxml " + path);
+  EXPECT_EQ(out.find("Error"), std::string::npos) << out;
+  EXPECT_NE(out.find("Max difference"), std::string::npos) << out;
+  fs::remove(path);
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtin, BuiltinModel, ::testing::Values("human", "dog", "hexapod"));
+
+TEST(SimModel, AMismatchedMotionIsRefused) {
+  const sim::Creature dog = sim::Creature::build(models::body_spec(models::load_creature("dog")));
+  const motion::Motion m = motion::rescale(gait("dog", "trot", 1), 1.2);  // a bigger dog than the model
+  try {
+    sim::check_model_matches_motion(dog, m);
+    FAIL() << "no error";
+  } catch (const motion::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("model/motion mismatch"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sim::check_model_matches_motion(dog, gait("human", "walk", 1)), motion::Error);
+  EXPECT_THROW(sim::load_mjcf("<mujoco><worldbody><geom size=\"x\"/></worldbody></mujoco>"), motion::Error);
+}
+
+TEST(SimReplay, SeesASunkMotionAndFeetOnTheFloor) {
+  const models::Creature c = models::load_creature("dog");
+  const sim::Creature s = sim::Creature::build(models::body_spec(c));
+  const motion::Motion m = gait("dog", "trot");
+  const sim::ReplayTrace ok = sim::kinematic_replay(s, m);
+  double deepest = 0;
+  int touching = 0;
+  for (int f = 0; f < ok.frames; ++f) {
+    deepest = std::max(deepest, ok.penetration_m[f]);
+    for (int k = 0; k < ok.feet; ++k) touching += ok.sole_touch[f * ok.feet + k];
+  }
+  EXPECT_LT(deepest, 0.003);
+  EXPECT_GT(touching, ok.frames);  // a trot has about two feet down at a time
+  const sim::ReplayTrace sunk = sim::kinematic_replay(s, motion::translate(m, motion::Vec3(0, -0.05, 0)));
+  for (int f = 0; f < sunk.frames; ++f) {
+    bool down = false;
+    for (int k = 0; k < ok.feet; ++k) down = down || ok.sole_touch[f * ok.feet + k];
+    if (down) EXPECT_GT(sunk.penetration_m[f], 0.049) << f;  // a planted foot is now 5 cm deep
+  }
+}
+
+TEST(SimModelShared, RealSkeletonsWithoutABodyPlan) {
+  REQUIRE_SHARED_DATA();
+  for (const char* rel : {"mann-dog/bvh/D1_001_KAN01_001.bvh", "cmu-cgspeed-mb/02_01.bvh", "mesh2motion-cc0/bvh/horse_Walk.bvh",
+                          "mesh2motion-cc0/bvh/spider_Walk.bvh"}) {
+    SCOPED_TRACE(rel);
+    const motion::Motion m = motion::normalise(motion::read_bvh(test::shared_file(rel)));
+    const models::BodySpec spec = models::body_spec(m.skeleton, motion::detect_roles(m));
+    EXPECT_GT(spec.mass_kg, 0);
+    const sim::Creature s = sim::Creature::build(spec);
+    for (int frame : {0, m.frame_count() / 2}) sim::check_model_matches_motion(s, m, frame);
+  }
+}
+
+}  // namespace
+}  // namespace puppetry
