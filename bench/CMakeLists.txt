@@ -5,3 +5,6 @@ target_compile_definitions(bench_motion PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_S
 
 add_executable(bench_gait bench_gait.cpp)
 target_link_libraries(bench_gait PRIVATE puppetry::models benchmark::benchmark)
+
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE puppetry::sim benchmark::benchmark)

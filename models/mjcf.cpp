@@ -255,6 +255,11 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
     moment[s.joints[j].parent] += moment[j];
   }
 
+  // Joints that carry the body: from each foot up to the root.
+  std::vector<bool> on_leg(J, false);
+  for (int foot : spec.feet) {
+    for (int j = foot; j > 0; j = s.joints[j].parent) on_leg[j] = true;
+  }
   MjcfModel model;
   model.mass_kg = spec.mass_kg;
   std::string body_xml, actuators;
@@ -279,10 +284,16 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
       body_xml += in + "  <freejoint name=\"root\"/>\n";
     } else {
       const motion::EulerOrder order = s.joints[j].rotation_order();
+      // Stiff enough to hold the subtree against gravity with a few degrees of sag, and, on a
+      // leg, its share of the body's weight at the leg's length; critically damped; the
+      // armature keeps stiff joints on light segments stable at the time step.
       const Vec3 com = moment[j] / std::max(mass[j], 1e-9) - rest[j];
       const double lever = std::max(com.norm(), 0.05 * std::max(0.1, rest[0].y()));
-      const double kp = std::max(1.0, o.stiffness * mass[j] * kGravity * lever);
-      const double inertia = mass[j] * (lever * lever + spec.radius_m[j] * spec.radius_m[j]);
+      const double load = on_leg[j] ? std::max(mass[j] * lever, 0.5 * spec.mass_kg * rest[0].y() / spec.feet.size() * 0.5)
+                                    : mass[j] * lever;
+      const double kp = std::max(1.0, o.stiffness * kGravity * load);
+      const double armature = std::max(1e-4 * spec.mass_kg * rest[0].y() * rest[0].y(), kp * 4 * o.timestep_s * o.timestep_s);
+      const double inertia = mass[j] * (lever * lever + spec.radius_m[j] * spec.radius_m[j]) + armature;
       const double kv = 2 * o.damping_ratio * std::sqrt(kp * inertia);
       int rotations = 0;
       for (motion::Channel ch : s.joints[j].channels) rotations += ch >= motion::Channel::Xrotation;
@@ -298,7 +309,8 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
           const std::array<double, 2>& deg = axis == 0 ? limit->second.x_deg : axis == 1 ? limit->second.y_deg : limit->second.z_deg;
           range = " limited=\"true\" range=\"" + num(deg[0] * motion::kDegToRad) + " " + num(deg[1] * motion::kDegToRad) + "\"";
         }
-        body_xml += in + "  <joint name=\"" + h.name + "\" type=\"hinge\" axis=\"" + vec(to_mujoco(local_axis)) + "\"" + range + "/>\n";
+        body_xml += in + "  <joint name=\"" + h.name + "\" type=\"hinge\" axis=\"" + vec(to_mujoco(local_axis)) + "\" armature=\"" +
+                    num(armature) + "\"" + range + "/>\n";
         actuators += "    <general name=\"" + h.name + "\" joint=\"" + h.name +
                      "\" gaintype=\"fixed\" biastype=\"affine\" gainprm=\"" + num(kp) + "\" biasprm=\"0 " + num(-kp) + " " +
                      num(-kv) + "\" forcelimited=\"true\" forcerange=\"" + num(-2 * kp) + " " + num(2 * kp) + "\"/>\n";
@@ -375,12 +387,15 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
        std::to_string(nconmax) + "\"/>\n";
   x += "  <visual><global offwidth=\"1280\" offheight=\"720\"/></visual>\n";
   x += "  <default>\n";
-  x += "    <geom density=\"" + num(density) + "\" friction=\"" + num(o.friction) + " 0.005 0.0001\" condim=\"3\" rgba=\"0.75 0.6 0.45 1\"/>\n";
+  // Without self-collision the creature's geoms only meet the floor (contype 1 against the floor's
+  // conaffinity 1, never each other).
+  x += "    <geom density=\"" + num(density) + "\" friction=\"" + num(o.friction) + " 0.005 0.0001\" condim=\"3\"" +
+       (o.self_collision ? "" : " contype=\"1\" conaffinity=\"0\"") + " rgba=\"0.75 0.6 0.45 1\"/>\n";
   x += "    <default class=\"sole\"><geom rgba=\"0.3 0.3 0.3 1\"/></default>\n";
   x += "  </default>\n";
   x += "  <worldbody>\n";
   x += "    <light pos=\"0 0 5\" dir=\"0 0 -1\" directional=\"true\"/>\n";
-  x += "    <geom name=\"floor\" type=\"plane\" size=\"50 50 0.1\" rgba=\"0.85 0.85 0.85 1\"/>\n";
+  x += "    <geom name=\"floor\" type=\"plane\" size=\"50 50 0.1\" contype=\"1\" conaffinity=\"1\" rgba=\"0.85 0.85 0.85 1\"/>\n";
   x += body_xml;
   x += "  </worldbody>\n";
   if (!excludes.empty()) x += "  <contact>\n" + excludes + "  </contact>\n";

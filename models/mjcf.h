@@ -33,6 +33,7 @@ struct MjcfOptions {
   double friction = 0.9;
   double stiffness = 12;        // PD stiffness: this × (subtree weight × lever) per radian
   double damping_ratio = 1.0;   // of critical, from the subtree's inertia about the joint
+  bool self_collision = true;   // parts collide with each other (neighbours never do)
 };
 
 struct MjcfHinge {

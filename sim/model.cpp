@@ -6,7 +6,16 @@
 
 namespace puppetry::sim {
 
+void install_mujoco_error_handler() {
+  static const bool installed = [] {
+    mju_user_error = [](const char* message) { throw Error(std::string("MuJoCo: ") + message); };
+    return true;
+  }();
+  (void)installed;
+}
+
 ModelPtr load_mjcf(const std::string& xml, const std::string& name) {
+  install_mujoco_error_handler();
   auto vfs = std::make_unique<mjVFS>();  // about 2 MB: never on the stack
   mj_defaultVFS(vfs.get());
   if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {

@@ -25,6 +25,10 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
+// MuJoCo's default error handler exits the process; this one throws Error instead. Installed by
+// everything in sim/ before it calls MuJoCo (idempotent).
+void install_mujoco_error_handler();
+
 // Compiles MJCF text held in memory (through MuJoCo's virtual file system). Throws Error with
 // MuJoCo's message, naming `name`.
 ModelPtr load_mjcf(const std::string& xml, const std::string& name = "model.xml");

@@ -1,0 +1,44 @@
+// Inverse dynamics: what it takes to move exactly as the motion does. Generalised forces from
+// mj_inverse with constraints off, then, per frame, a Ceres fit of contact forces at the planted
+// feet (non-negative, inside friction pyramids). What the contacts cannot explain is the residual
+// root wrench: the "hand of God" the motion needs.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "motion/contacts.h"
+#include "sim/model.h"
+
+namespace puppetry::sim {
+
+struct InverseDynamicsOptions {
+  double friction = 0.9;       // friction coefficient of the pyramid
+  int smooth_frames = 2;       // half-width of the moving average on velocities and accelerations
+};
+
+struct InverseDynamicsTrace {
+  int frames = 0, feet = 0;
+  double weight_n = 0;                       // m·g
+  double leg_length_m = 0;                   // moment scale
+  std::vector<double> residual_force_n;      // per frame: |root force the contacts cannot give|
+  std::vector<double> residual_moment_nm;    // per frame: |root moment the contacts cannot give|
+  std::vector<double> contact_force_n;       // [frame * feet + foot]: fitted contact force magnitude
+  std::vector<double> friction_demand;       // per frame: largest |tangential| / normal any foot needs (0 without contact)
+  std::vector<double> joint_torque_nm;       // per frame: largest |hinge torque|
+  int hinges = 0;
+  std::vector<double> hinge_torque_nm;       // [frame * hinges + i]: the torques that, with the fitted contacts, make the motion
+};
+
+// `labels` are the contact labels of `motion` with one foot per sole of the creature, in order.
+InverseDynamicsTrace inverse_dynamics(const Creature& creature, const motion::Motion& motion,
+                                      const motion::ContactLabels& labels, const InverseDynamicsOptions& options = {});
+
+// qpos, qvel and qacc per frame ([frame * nq] / [frame * nv]) by finite differences of the
+// motion's poses on the model, smoothed.
+struct StateTrajectory {
+  int frames = 0, nq = 0, nv = 0;
+  std::vector<double> qpos, qvel, qacc;
+};
+StateTrajectory state_trajectory(const Creature& creature, const motion::Motion& motion, int smooth_frames);
+
+}  // namespace puppetry::sim

@@ -1,0 +1,171 @@
+#include "sim/tracking.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "sim/dynamics.h"
+#include "sim/replay.h"
+
+namespace puppetry::sim {
+
+namespace {
+
+// Axis-angle vector taking orientation `from` to `to` (wxyz), in world coordinates.
+void orientation_error(const mjtNum* to, const mjtNum* from, mjtNum* out) {
+  mjtNum inv[4], diff[4];
+  mju_negQuat(inv, from);
+  mju_mulQuat(diff, to, inv);
+  if (diff[0] < 0) mju_scl(diff, diff, -1, 4);
+  mju_quat2Vel(out, diff, 1);
+}
+
+}  // namespace
+
+TrackingTrace track(const Creature& c, const motion::Motion& motion, const TrackingOptions& o,
+                    const std::vector<double>* feed_forward) {
+  const mjModel* m = c.model.get();
+  DataPtr d(mj_makeData(m)), ref(mj_makeData(m));
+  const StateTrajectory s = state_trajectory(c, motion, 2);
+  const ReplayTrace kinematic = kinematic_replay(c, motion);
+  TrackingTrace t;
+  t.frames = s.frames;
+  t.weight_n = mj_getTotalmass(m) * 9.81;
+  t.tracking_error_m.assign(t.frames, 0);
+  t.body_error_m.assign(static_cast<size_t>(t.frames) * c.body_of_joint.size(), 0);
+  t.assist_force_n.assign(t.frames, 0);
+  t.assist_moment_nm.assign(t.frames, 0);
+  if (t.frames < 2) {
+    t.survived_frames = t.frames;
+    return t;
+  }
+  const double leg = std::max(0.1, s.qpos[2]);  // the root's height in the first frame: the length scale
+  const int nq = s.nq, nv = s.nv, nu = m->nu;
+  std::copy_n(s.qpos.data(), nq, d->qpos);
+  std::copy_n(s.qvel.data(), nv, d->qvel);
+  mj_forward(m, d.get());
+  const double dt = motion.frame_time_s;
+  const int substeps = std::max(1, static_cast<int>(std::lround(dt / m->opt.timestep)));
+  const double mass = mj_getTotalmass(m), w = 2 * M_PI * o.assist_hz;
+  const double kp_force = mass * w * w, kv_force = 2 * mass * w;
+  const double inertia = 0.1 * mass * leg * leg, kp_moment = inertia * w * w, kv_moment = 2 * inertia * w;
+  const int root = c.body_of_joint[0];
+  std::vector<bool> is_sole(m->ngeom, false);
+  for (int g : c.sole_geom) is_sole[g] = true;
+  // The actuators' gain and damping, so a target velocity can ride on the position target.
+  std::vector<double> lead(nu, 0);
+  for (int i = 0; i < nu; ++i) lead[i] = m->actuator_gainprm[i * mjNGAIN] > 0 ? -m->actuator_biasprm[i * mjNBIAS + 2] / m->actuator_gainprm[i * mjNGAIN] : 0;
+  // Virtual model control: the wrench that would pull the root onto its reference, pushed into
+  // the floor by the soles that touch it, as hinge torques −Jᵀ·F (added to the feed-forward).
+  const double wb = 2 * M_PI * o.balance_hz, kp_b = mass * wb * wb, kv_b = 2 * mass * wb;
+  const double kp_bm = inertia * wb * wb, kv_bm = 2 * inertia * wb;
+  std::vector<mjtNum> jacp(3 * nv);
+  std::vector<int> touching;
+  auto balance_with_legs = [&](const mjData* r, mjData* x) {
+    touching.clear();
+    for (int i = 0; i < x->ncon; ++i) {
+      const mjContact& con = x->contact[i];
+      const int other = con.geom1 == c.floor_geom ? con.geom2 : con.geom2 == c.floor_geom ? con.geom1 : -1;
+      if (other >= 0 && is_sole[other] && std::find(touching.begin(), touching.end(), other) == touching.end()) touching.push_back(other);
+    }
+    if (!feed_forward) mju_zero(x->qfrc_applied, nv);
+    if (touching.empty()) return;
+    mjtNum force[3], moment[3], err[3], w_world[3], w_ref[3];
+    for (int i = 0; i < 3; ++i) force[i] = kp_b * (r->qpos[i] - x->qpos[i]) + kv_b * (r->qvel[i] - x->qvel[i]);
+    orientation_error(r->qpos + 3, x->qpos + 3, err);
+    mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
+    mju_rotVecMat(w_ref, r->qvel + 3, x->xmat + 9 * root);
+    for (int i = 0; i < 3; ++i) moment[i] = kp_bm * err[i] + kv_bm * (w_ref[i] - w_world[i]);
+    mjtNum centre[3] = {0, 0, 0};
+    for (int g : touching) mju_addToScl3(centre, x->geom_xpos + 3 * g, 1.0 / touching.size());
+    double spread = 1e-6;
+    for (int g : touching) {
+      mjtNum dlt[3];
+      mju_sub3(dlt, x->geom_xpos + 3 * g, centre);
+      spread += mju_dot3(dlt, dlt);
+    }
+    for (int g : touching) {
+      mjtNum lever[3], extra[3], f[3];
+      mju_sub3(lever, x->geom_xpos + 3 * g, centre);
+      mju_cross(extra, moment, lever);
+      for (int i = 0; i < 3; ++i) f[i] = force[i] / touching.size() + extra[i] / spread;
+      mj_jac(m, x, jacp.data(), nullptr, x->geom_xpos + 3 * g, m->geom_bodyid[g]);
+      for (int dof = 6; dof < nv; ++dof) {
+        x->qfrc_applied[dof] -= jacp[dof] * f[0] + jacp[nv + dof] * f[1] + jacp[2 * nv + dof] * f[2];
+      }
+    }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  long steps = 0;
+  t.survived_frames = t.frames;
+  for (int f = 0; f + 1 < t.frames && t.failure.empty(); ++f) {
+    for (int k = 0; k < substeps; ++k) {
+      const double a = static_cast<double>(k) / substeps;
+      // Reference state between frames f and f + 1.
+      for (int i = 0; i < nq; ++i) ref->qpos[i] = (1 - a) * s.qpos[static_cast<size_t>(f) * nq + i] + a * s.qpos[static_cast<size_t>(f + 1) * nq + i];
+      mju_normalize4(ref->qpos + 3);
+      for (int i = 0; i < nv; ++i) ref->qvel[i] = (1 - a) * s.qvel[static_cast<size_t>(f) * nv + i] + a * s.qvel[static_cast<size_t>(f + 1) * nv + i];
+      for (int i = 0; i < nu; ++i) d->ctrl[i] = ref->qpos[7 + i] + lead[i] * ref->qvel[6 + i];
+      if (feed_forward) {
+        const size_t H = nv - 6;
+        for (size_t i = 0; i < H; ++i) {
+          d->qfrc_applied[6 + i] = (1 - a) * (*feed_forward)[f * H + i] + a * (*feed_forward)[(f + 1) * H + i];
+        }
+      }
+      mju_zero(d->xfrc_applied + 6 * root, 6);
+      if (o.balance) balance_with_legs(ref.get(), d.get());
+      if (o.assist) {
+        mjtNum err[3];
+        orientation_error(ref->qpos + 3, d->qpos + 3, err);
+        for (int i = 0; i < 3; ++i) {
+          d->xfrc_applied[6 * root + i] = kp_force * (ref->qpos[i] - d->qpos[i]) + kv_force * (ref->qvel[i] - d->qvel[i]);
+        }
+        // Free-joint angular velocity is in the body frame; the applied torque is in world.
+        mjtNum w_world[3], w_ref_world[3];
+        mju_rotVecMat(w_world, d->qvel + 3, d->xmat + 9 * root);
+        mju_rotVecMat(w_ref_world, ref->qvel + 3, d->xmat + 9 * root);
+        for (int i = 0; i < 3; ++i) {
+          d->xfrc_applied[6 * root + 3 + i] = kp_moment * err[i] + kv_moment * (w_ref_world[i] - w_world[i]);
+        }
+      }
+      mj_step(m, d.get());
+      ++steps;
+    }
+    const int g = f + 1;
+    t.assist_force_n[g] = mju_norm3(d->xfrc_applied + 6 * root);
+    t.assist_moment_nm[g] = mju_norm3(d->xfrc_applied + 6 * root + 3);
+    std::copy_n(&s.qpos[static_cast<size_t>(g) * nq], nq, ref->qpos);
+    mj_kinematics(m, ref.get());
+    double err = 0;
+    for (size_t j = 0; j < c.body_of_joint.size(); ++j) {
+      const int b = c.body_of_joint[j];
+      mjtNum diff[3];
+      mju_sub3(diff, d->xpos + 3 * b, ref->xpos + 3 * b);
+      t.body_error_m[static_cast<size_t>(g) * c.body_of_joint.size() + j] = mju_norm3(diff);
+      err += mju_norm3(diff) / c.body_of_joint.size();
+    }
+    t.tracking_error_m[g] = err;
+    if (o.assist) continue;
+    // Terminations: wandered off, tipped over, or a part other than a sole on the floor where the
+    // reference has none there.
+    mjtNum diff[3], tilt[3];
+    mju_sub3(diff, d->xpos + 3 * root, ref->xpos + 3 * root);
+    orientation_error(ref->xquat + 4 * root, d->xquat + 4 * root, tilt);
+    if (mju_norm3(diff) > o.max_root_error * leg) t.failure = "root drifted from the reference";
+    else if (mju_norm3(tilt) > o.max_tilt_rad) t.failure = "root tipped over";
+    for (int i = 0; i < d->ncon && t.failure.empty(); ++i) {
+      const mjContact& con = d->contact[i];
+      const int other = con.geom1 == c.floor_geom ? con.geom2 : con.geom2 == c.floor_geom ? con.geom1 : -1;
+      if (other >= 0 && !is_sole[other] && con.dist < -0.005 && !kinematic.other_touch[g]) {
+        const int j = std::find(c.body_of_joint.begin(), c.body_of_joint.end(), m->geom_bodyid[other]) - c.body_of_joint.begin();
+        t.failure = "body on the floor (" + (j < static_cast<int>(c.body_of_joint.size()) ? c.mjcf.bodies[j] : "?") + ")";
+      }
+    }
+    if (!t.failure.empty()) t.survived_frames = g;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  t.steps_per_second = seconds > 0 ? steps / seconds : 0;
+  return t;
+}
+
+}  // namespace puppetry::sim

@@ -1,0 +1,39 @@
+// Forward PD tracking: the creature's actuators chase the motion's joint angles under physics.
+// With the root assist, a spring-damper holds the root to the reference and its effort says how
+// much help the motion needs; without it, the rollout says whether the creature stays up.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "sim/model.h"
+
+namespace puppetry::sim {
+
+struct TrackingOptions {
+  bool assist = false;
+  double assist_hz = 2.0;           // natural frequency of the root assist spring
+  double max_root_error = 0.5;      // × leg length: further from the reference root ends the rollout
+  double max_tilt_rad = 1.0;        // root orientation error that ends the rollout
+  // Balance from the legs, not from outside: the root's error becomes forces the planted feet push
+  // with, mapped to joint torques through the legs' Jacobians (virtual model control).
+  bool balance = true;
+  double balance_hz = 1.5;
+};
+
+struct TrackingTrace {
+  int frames = 0;
+  int survived_frames = 0;          // frames tracked before a termination (all of them when none)
+  std::string failure;              // why it ended early ("" when it did not)
+  double weight_n = 0;
+  std::vector<double> tracking_error_m;   // per frame: mean distance of the bodies from the reference
+  std::vector<double> body_error_m;       // [frame * joints + joint]: each body's distance from the reference
+  std::vector<double> assist_force_n;     // per frame: |root assist force| (0 without assist)
+  std::vector<double> assist_moment_nm;   // per frame
+  double steps_per_second = 0;            // simulation speed of this rollout (wall clock)
+};
+
+// `feed_forward` (may be null): hinge torques per frame from inverse_dynamics, added to the PD.
+TrackingTrace track(const Creature& creature, const motion::Motion& motion, const TrackingOptions& options = {},
+                    const std::vector<double>* feed_forward = nullptr);
+
+}  // namespace puppetry::sim

@@ -1,0 +1,105 @@
+// Inverse dynamics and PD tracking on the built-in creatures: a standing creature needs no help,
+// a motion played three times too fast needs a lot, and MuJoCo's errors become exceptions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "models/creature.h"
+#include "models/gait.h"
+#include "motion/contacts.h"
+#include "motion/error.h"
+#include "sim/dynamics.h"
+#include "sim/tracking.h"
+
+namespace puppetry {
+namespace {
+
+struct Case {
+  models::Creature creature;
+  sim::Creature model;
+  motion::Motion motion;
+};
+
+Case make(const std::string& creature, const std::string& gait, double seconds) {
+  Case c{models::load_creature(creature), {}, {}};
+  models::MjcfOptions mo;
+  mo.self_collision = false;
+  c.model = sim::Creature::build(models::body_spec(c.creature), mo);
+  models::GaitOptions o;
+  o.gait = gait;
+  o.seconds = seconds;
+  c.motion = models::generate_gait(c.creature, o).motion;
+  return c;
+}
+
+double percentile_of(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * (v.size() - 1))];
+}
+
+sim::InverseDynamicsTrace analyse(const Case& c, const motion::Motion& m) {
+  return sim::inverse_dynamics(c.model, m, motion::label_contacts(m, c.creature.roles()));
+}
+
+TEST(InverseDynamics, StandingNeedsNoHandOfGod) {
+  for (const char* creature : {"human", "dog", "hexapod"}) {
+    const Case c = make(creature, "idle", 3);
+    const sim::InverseDynamicsTrace t = analyse(c, c.motion);
+    EXPECT_LT(percentile_of(t.residual_force_n, 0.9) / t.weight_n, 0.01) << creature;
+    EXPECT_LT(percentile_of(t.residual_moment_nm, 0.9) / (t.weight_n * t.leg_length_m), 0.01) << creature;
+    // The feet carry the weight.
+    double carried = 0;
+    for (int k = 0; k < t.feet; ++k) carried += t.contact_force_n[60 * t.feet + k];
+    EXPECT_NEAR(carried / t.weight_n, 1.0, 0.05) << creature;
+  }
+}
+
+TEST(InverseDynamics, ThreeTimesTooFastNeedsFarMoreHelp) {
+  const Case c = make("dog", "walk", 6);
+  motion::Motion fast = c.motion;
+  fast.frame_time_s /= 3;  // the same poses in a third of the time
+  const double normal = percentile_of(analyse(c, c.motion).residual_force_n, 0.9);
+  const sim::InverseDynamicsTrace quick = analyse(c, fast);
+  EXPECT_GT(percentile_of(quick.residual_force_n, 0.9), 3 * normal + 0.2 * quick.weight_n);
+}
+
+TEST(Tracking, TheAssistCarriesAWalkAndAStandingDogNeedsNone) {
+  for (const char* creature : {"human", "dog"}) {
+    const Case c = make(creature, "walk", 4);
+    sim::TrackingOptions o;
+    o.assist = true;
+    const std::vector<double> torques = analyse(c, c.motion).hinge_torque_nm;
+    const sim::TrackingTrace t = sim::track(c.model, c.motion, o, &torques);
+    EXPECT_EQ(t.survived_frames, t.frames) << creature;
+    EXPECT_LT(percentile_of(t.tracking_error_m, 0.5), 0.15) << creature;
+  }
+  const Case idle = make("dog", "idle", 4);
+  const std::vector<double> torques = analyse(idle, idle.motion).hinge_torque_nm;
+  const sim::TrackingTrace alone = sim::track(idle.model, idle.motion, {}, &torques);
+  EXPECT_EQ(alone.survived_frames, alone.frames) << alone.failure;
+  EXPECT_LT(percentile_of(alone.tracking_error_m, 0.9), 0.03);
+}
+
+TEST(Tracking, AFastMotionNeedsMoreAssist) {
+  const Case c = make("human", "walk", 4);
+  motion::Motion fast = c.motion;
+  fast.frame_time_s /= 3;
+  sim::TrackingOptions o;
+  o.assist = true;
+  auto mean_assist = [&](const motion::Motion& m) {
+    const std::vector<double> torques = analyse(c, m).hinge_torque_nm;
+    const sim::TrackingTrace t = sim::track(c.model, m, o, &torques);
+    double sum = 0;
+    for (double f : t.assist_force_n) sum += f / t.frames;
+    return sum / t.weight_n;
+  };
+  EXPECT_GT(mean_assist(fast), 1.5 * mean_assist(c.motion));
+}
+
+TEST(SimErrors, MujocoErrorsThrowInsteadOfExiting) {
+  sim::install_mujoco_error_handler();
+  EXPECT_THROW(mju_error("deliberate"), motion::Error);
+}
+
+}  // namespace
+}  // namespace puppetry
