@@ -24,8 +24,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(motion)
 add_subdirectory(models)
-add_subdirectory(metrics)
 add_subdirectory(sim)
+add_subdirectory(metrics)
 add_subdirectory(app)
 
 if(PUPPETRY_BUILD_TESTS)

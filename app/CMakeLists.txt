@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(puppetry main.cpp cmd_convert.cpp cmd_creature.cpp cmd_gait.cpp cmd_info.cpp cmd_model.cpp cmd_strip.cpp input.cpp)
+add_executable(puppetry main.cpp cmd_convert.cpp cmd_creature.cpp cmd_gait.cpp cmd_info.cpp cmd_model.cpp cmd_strip.cpp cmd_validate.cpp input.cpp)
 target_link_libraries(puppetry PRIVATE puppetry::motion puppetry::models puppetry::metrics puppetry::sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS puppetry RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

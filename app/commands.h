@@ -22,6 +22,7 @@ Runner add_gait_command(CLI::App& app);
 Runner add_pairs_command(CLI::App& app);
 Runner add_strip_command(CLI::App& app);
 Runner add_model_command(CLI::App& app);
+Runner add_validate_command(CLI::App& app);
 
 // Writes a stick-figure strip (SVG) of a canonical motion with its contact labels.
 void write_strip(const std::string& path, const motion::Motion& motion, const motion::Roles& roles, const std::string& title);

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   const Runner pairs = add_pairs_command(app);
   const Runner strip = add_strip_command(app);
   const Runner model = add_model_command(app);
+  const Runner validate = add_validate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("pairs")) return pairs();
     if (app.got_subcommand("strip")) return strip();
     if (app.got_subcommand("model")) return model();
+    if (app.got_subcommand("validate")) return validate();
   } catch (const puppetry::motion::Error& e) {
     std::fprintf(stderr, "puppetry: %s\n", e.what());
     return kExitBadInput;

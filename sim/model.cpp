@@ -9,6 +9,9 @@ namespace puppetry::sim {
 void install_mujoco_error_handler() {
   static const bool installed = [] {
     mju_user_error = [](const char* message) { throw Error(std::string("MuJoCo: ") + message); };
+    // Warnings are counted in mjData::warning (the rollouts read them); printing them would only
+    // interleave with the reports.
+    mju_user_warning = [](const char*) {};
     return true;
   }();
   (void)installed;

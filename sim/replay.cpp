@@ -16,6 +16,8 @@ ReplayTrace kinematic_replay(const Creature& c, const motion::Motion& motion) {
   t.deepest_body.assign(t.frames, -1);
   t.sole_height_m.assign(static_cast<size_t>(t.frames) * t.feet, 0);
   t.sole_touch.assign(static_cast<size_t>(t.frames) * t.feet, 0);
+  t.sole_x_m.assign(static_cast<size_t>(t.frames) * t.feet, 0);
+  t.sole_y_m.assign(static_cast<size_t>(t.frames) * t.feet, 0);
   t.other_touch.assign(t.frames, 0);
   std::vector<int> joint_of_body(m->nbody, -1);
   for (size_t j = 0; j < c.body_of_joint.size(); ++j) joint_of_body[c.body_of_joint[j]] = static_cast<int>(j);
@@ -24,7 +26,12 @@ ReplayTrace kinematic_replay(const Creature& c, const motion::Motion& motion) {
     mj_kinematics(m, d.get());
     mj_comPos(m, d.get());
     mj_collision(m, d.get());
-    for (int k = 0; k < t.feet; ++k) t.sole_height_m[static_cast<size_t>(f) * t.feet + k] = d->site_xpos[3 * c.sole_site[k] + 2];
+    for (int k = 0; k < t.feet; ++k) {
+      const size_t i = static_cast<size_t>(f) * t.feet + k;
+      t.sole_x_m[i] = d->site_xpos[3 * c.sole_site[k]];
+      t.sole_y_m[i] = d->site_xpos[3 * c.sole_site[k] + 1];
+      t.sole_height_m[i] = d->site_xpos[3 * c.sole_site[k] + 2];
+    }
     for (int i = 0; i < d->ncon; ++i) {
       const mjContact& con = d->contact[i];
       if (con.geom1 != c.floor_geom && con.geom2 != c.floor_geom) continue;

@@ -14,6 +14,7 @@ struct ReplayTrace {
   std::vector<double> penetration_m;    // per frame: deepest any geom is in the floor (0 when none)
   std::vector<int> deepest_body;        // per frame: the skeleton joint whose geom that is (-1: none)
   std::vector<double> sole_height_m;    // [frame * feet + foot]: height of the sole site above the floor
+  std::vector<double> sole_x_m, sole_y_m;  // [frame * feet + foot]: the sole site on the floor plane (MuJoCo x, y)
   std::vector<uint8_t> sole_touch;      // [frame * feet + foot]: the sole geom touches the floor
   std::vector<uint8_t> other_touch;     // per frame: a geom other than a sole touches the floor
 };

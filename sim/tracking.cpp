@@ -163,6 +163,10 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
     }
     if (!t.failure.empty()) t.survived_frames = g;
   }
+  if (d->warning[mjWARN_BADQACC].number > 0 && t.failure.empty()) {
+    t.failure = "the simulation went unstable";
+    t.survived_frames = std::min(t.survived_frames, t.frames - 1);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   t.steps_per_second = seconds > 0 ? steps / seconds : 0;
   return t;

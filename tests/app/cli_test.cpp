@@ -246,3 +246,22 @@ TEST(CliModel, WritesTheMujocoModelOfACreatureOrAClip) {
   EXPECT_EQ(run("model --creature dog --timestep 0 -o " + xml).status, 2);
   fs::remove(xml);
 }
+
+TEST(CliValidate, WritesReportsAndRefusesBadInput) {
+  const std::string dir = tmp("validate");
+  fs::remove_all(dir);
+  const Result r = run("validate builtin:dog-walk --creature dog --no-sim -o " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("pass"), std::string::npos) << r.out;
+  std::ifstream j(dir + "/report.json");
+  const std::string json((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"residual_force\""), std::string::npos);
+  EXPECT_NE(json.find("\"verdict\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir + "/report.html"));
+  // A clip that is not the named creature's is a model/motion mismatch, not a crash.
+  const Result wrong = run("validate builtin:human-walk --creature dog --no-sim -o " + dir);
+  EXPECT_EQ(wrong.status, 2);
+  EXPECT_NE(wrong.err.find("mismatch"), std::string::npos) << wrong.err;
+  EXPECT_EQ(run("validate -o " + dir).status, 2);
+  fs::remove_all(dir);
+}

@@ -1,0 +1,152 @@
+// puppetry validate: could this motion really happen? Metrics with verdicts, report.json and
+// report.html, for one clip (against its source when given) or a whole folder.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "metrics/plausibility.h"
+#include "metrics/report.h"
+#include "models/creature.h"
+#include "models/mjcf.h"
+#include "motion/contacts.h"
+#include "motion/edit.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "motion/roles.h"
+
+namespace puppetry::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ValidateCommand {
+  std::string input, source, creature, source_creature, output, batch;
+  FrameOptions frame;
+  bool no_sim = false;
+};
+
+struct Subject {
+  motion::Motion motion;
+  motion::Roles roles;
+  models::BodySpec spec;
+  std::string creature;
+  double leg_m = 0;
+};
+
+// A clip with its body: the named creature's, or one derived from the clip itself, resting in
+// its frame with the most feet down (BVH rest poses are often not standing poses).
+Subject subject_of(const std::string& input, const std::string& creature, const FrameOptions& frame) {
+  Subject s;
+  motion::Motion m = motion::normalise(load_input(input), frame.normalise_options());
+  if (!creature.empty()) {
+    const models::Creature c = models::load_creature(creature);
+    s.spec = models::body_spec(c);
+    s.roles = c.roles();
+    s.creature = c.plan.name;
+    s.leg_m = c.leg_length_m;
+    s.motion = m;
+    return s;
+  }
+  s.roles = motion::detect_roles(m);
+  if (s.roles.feet().empty()) throw motion::Error(input + ": no feet found; give --creature or a roles file");
+  const motion::ContactLabels labels = motion::label_contacts(m, s.roles);
+  int best = 0, most = -1;
+  for (int f = 0; f < m.frame_count(); ++f) {
+    int down = 0;
+    for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
+    if (down > most) most = down, best = f;
+  }
+  m = motion::rest_from_frame(m, best);
+  motion::Skeleton& sk = m.skeleton;
+  sk.joints[0].offset = motion::Vec3::Zero();
+  double lowest = 0;
+  for (const motion::Vec3& p : sk.rest_positions()) lowest = std::min(lowest, p.y());
+  sk.joints[0].offset.y() = -lowest;
+  s.spec = models::body_spec(sk, s.roles);
+  s.spec.name = fs::path(input).stem().string();
+  s.creature = "derived from the clip (" + std::to_string(s.roles.feet().size()) + " feet, " +
+               std::to_string(static_cast<int>(std::lround(s.spec.mass_kg))) + " kg at 1000 kg/m³)";
+  s.leg_m = motion::leg_length(sk, s.roles);
+  s.motion = m;
+  return s;
+}
+
+metrics::ClipAnalysis validate_one(const ValidateCommand& o, const std::string& input, const std::string& out_dir) {
+  const Subject target = subject_of(input, o.creature, o.frame);
+  metrics::AnalysisOptions ao;
+  ao.simulate = !o.no_sim;
+  metrics::ClipAnalysis a = metrics::analyse_clip(target.motion, target.spec, target.roles, ao);
+  metrics::ReportInfo info{input, target.creature, o.source};
+  if (!o.source.empty()) {
+    const Subject source = subject_of(o.source, o.source_creature, o.frame);
+    const metrics::ClipAnalysis s = metrics::analyse_clip(source.motion, source.spec, source.roles, ao);
+    metrics::compare_with_source(a, s, target.leg_m, source.leg_m);
+  }
+  fs::create_directories(out_dir);
+  motion::write_file_atomic((fs::path(out_dir) / "report.json").string(), metrics::report_json(a, info));
+  motion::write_file_atomic((fs::path(out_dir) / "report.html").string(), metrics::report_html(a, info, target.motion, target.roles));
+  return a;
+}
+
+void print_summary(const std::string& name, const metrics::ClipAnalysis& a) {
+  std::printf("%-40s %s", name.c_str(), metrics::verdict_name(a.verdict));
+  for (const metrics::Metric& m : a.metrics) {
+    if (m.verdict != metrics::Verdict::Pass) std::printf("  %s=%.3g (%s)", m.id.c_str(), m.value, metrics::verdict_name(m.verdict));
+  }
+  std::printf("\n");
+}
+
+}  // namespace
+
+Runner add_validate_command(CLI::App& app) {
+  auto o = std::make_shared<ValidateCommand>();
+  CLI::App* cmd = app.add_subcommand("validate", "Score a motion's physical plausibility: report.json and report.html");
+  cmd->add_option("input", o->input, "BVH clip (or " + builtin_help() + ")");
+  cmd->add_option("--batch", o->batch, "Validate every .bvh below this folder instead (one report each, plus index.html)");
+  cmd->add_option("--source", o->source, "The motion this one was retargeted from: compared metric by metric");
+  cmd->add_option("--creature", o->creature, "The clip's creature (human, dog, hexapod or a .toml); default: derived from the clip");
+  cmd->add_option("--source-creature", o->source_creature, "The source's creature; default: derived from the source");
+  cmd->add_option("-o,--output", o->output, "Output folder")->required();
+  cmd->add_flag("--no-sim", o->no_sim, "Skip the forward tracking rollouts (kinematic and inverse-dynamics metrics only)");
+  o->frame.add_to(*cmd);
+  return [o]() {
+    if (o->input.empty() == o->batch.empty()) throw motion::Error("give a clip or --batch FOLDER");
+    if (o->input.empty()) {
+      std::vector<std::string> files;
+      for (const auto& e : fs::recursive_directory_iterator(o->batch)) {
+        if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path().string());
+      }
+      std::sort(files.begin(), files.end());
+      std::string rows;
+      int failed = 0;
+      for (size_t i = 0; i < files.size(); ++i) {
+        const std::string name = fs::relative(files[i], o->batch).replace_extension("").string();
+        std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, files.size(), name.c_str());
+        try {
+          const metrics::ClipAnalysis a = validate_one(*o, files[i], (fs::path(o->output) / name).string());
+          print_summary(name, a);
+          rows += "<tr class=\"" + std::string(metrics::verdict_name(a.verdict)) + "\"><td><a href=\"" + name + "/report.html\">" +
+                  name + "</a></td><td>" + metrics::verdict_name(a.verdict) + "</td></tr>\n";
+        } catch (const motion::Error& e) {
+          ++failed;
+          std::printf("%-40s error: %s\n", name.c_str(), e.what());
+          rows += "<tr class=\"fail\"><td>" + name + "</td><td>error: " + e.what() + "</td></tr>\n";
+        }
+      }
+      fs::create_directories(o->output);
+      motion::write_file_atomic((fs::path(o->output) / "index.html").string(),
+                                "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry batch</title><style>"
+                                "body{font-family:sans-serif}td{padding:3px 10px}.pass{background:#d9f2d9}.warn{background:#fff1c2}"
+                                ".fail{background:#f7c9c9}</style></head><body><h1>" + o->batch + "</h1><table>\n" + rows +
+                                    "</table></body></html>\n");
+      return failed ? kExitFailure : kExitOk;
+    }
+    const metrics::ClipAnalysis a = validate_one(*o, o->input, o->output);
+    print_summary(o->input, a);
+    return kExitOk;
+  };
+}
+
+}  // namespace puppetry::app

@@ -1,0 +1,231 @@
+#include "metrics/plausibility.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "metrics/gait_timing.h"
+#include "motion/fk.h"
+#include "motion/stats.h"
+#include "sim/dynamics.h"
+#include "sim/replay.h"
+#include "sim/tracking.h"
+
+namespace puppetry::metrics {
+
+const char* verdict_name(Verdict v) { return v == Verdict::Pass ? "pass" : v == Verdict::Warn ? "warn" : "fail"; }
+
+const Metric* ClipAnalysis::find(const std::string& id) const {
+  for (const Metric& m : metrics) {
+    if (m.id == id) return &m;
+  }
+  return nullptr;
+}
+
+namespace {
+
+constexpr double kG = 9.81;
+
+// The window of ±`half` frames around the worst frame of a per-frame series.
+void mark_worst(Metric& m, const std::vector<double>& series, int half) {
+  if (series.empty()) return;
+  const int worst = static_cast<int>(std::max_element(series.begin(), series.end()) - series.begin());
+  m.worst_begin = std::max(0, worst - half);
+  m.worst_end = std::min(static_cast<int>(series.size()) - 1, worst + half);
+}
+
+Metric graded(const std::string& id, const std::string& unit, const std::string& description, double value, double warn,
+              double fail) {
+  Metric m{id, unit, description, value, warn, fail, Verdict::Pass, std::nullopt, -1, -1};
+  if (fail > 0 && value > fail) m.verdict = Verdict::Fail;
+  else if (warn > 0 && value > warn) m.verdict = Verdict::Warn;
+  return m;
+}
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / v.size();
+}
+
+}  // namespace
+
+ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec, const motion::Roles& roles,
+                          const AnalysisOptions& o) {
+  models::MjcfOptions mo;
+  mo.self_collision = false;
+  const sim::Creature model = sim::Creature::build(spec, mo);
+  sim::check_model_matches_motion(model, m, 0);
+  const motion::ContactLabels labels = motion::label_contacts(m, roles);
+  const sim::ReplayTrace replay = sim::kinematic_replay(model, m);
+  const sim::InverseDynamicsTrace id = sim::inverse_dynamics(model, m, labels);
+  ClipAnalysis a;
+  a.frames = m.frame_count();
+  a.feet = replay.feet;
+  a.frame_time_s = m.frame_time_s;
+  for (int foot : labels.feet) a.foot_names.push_back(m.skeleton.joints[foot].name);
+  a.sole_height_m = replay.sole_height_m;
+  a.contact = labels.contact;
+  // labels are [foot * frames + frame]; the report wants [frame * feet + foot] like the replay.
+  a.contact.assign(static_cast<size_t>(a.frames) * a.feet, 0);
+  for (int k = 0; k < a.feet; ++k) {
+    for (int f = 0; f < a.frames; ++f) a.contact[static_cast<size_t>(f) * a.feet + k] = labels.in_contact(k, f);
+  }
+  a.sim_contact = replay.sole_touch;
+  const double leg = id.leg_length_m, speed_scale = std::sqrt(kG * leg), dt = m.frame_time_s;
+  const int half_window = std::max(1, static_cast<int>(std::lround(0.25 / dt)));
+
+  // Kinematic: penetration, float, slip, skate, jitter. Thresholds: warn where clean procedural
+  // gaits stay below, fail above the worst of the real mocap in ../shared/data (MANN dog, CMU
+  // human), as measured when they were set; the table is in README.md.
+  // Penetration: soles (their real shapes, from the replay) and the skeleton's own points; the
+  // trunk's capsules are too rough a shape to judge by.
+  const motion::Poses poses = motion::forward_kinematics(m);
+  std::vector<double> depth(a.frames, 0);
+  for (int f = 0; f < a.frames; ++f) {
+    for (int k = 0; k < a.feet; ++k) depth[f] = std::max(depth[f], -replay.sole_height_m[static_cast<size_t>(f) * a.feet + k]);
+    for (int p = 0; p < poses.points(); ++p) depth[f] = std::max(depth[f], -poses.position(f, p).y());
+  }
+  Metric pen = graded("penetration", "m", "95th percentile over frames of the deepest sole or joint below the floor",
+                      motion::percentile(depth, 0.95), 0.03, 0.2);
+  mark_worst(pen, depth, half_window);
+  // Float from the labelled stances. Slip from each foot's lowest skeleton point while it is
+  // within 2 cm of the floor: a sliding foot is not labelled in contact (it is too fast), and a
+  // rolling foot's lowest point (heel, then toe) stands still while it is the lowest.
+  std::vector<double> stance_height, slip_speed;
+  std::vector<double> slip_per_frame(a.frames, 0);
+  for (int k = 0; k < a.feet; ++k) {
+    std::vector<int> points = {spec.feet[k]};
+    for (size_t q = 0; q < points.size(); ++q) {
+      if (points[q] >= m.joint_count()) continue;
+      for (int child : m.skeleton.children(points[q])) points.push_back(child);
+      for (int e : m.skeleton.end_sites_of(points[q])) points.push_back(m.joint_count() + e);
+    }
+    for (int f = 1; f + 1 < a.frames; ++f) {
+      const size_t i = static_cast<size_t>(f) * a.feet + k;
+      if (labels.in_contact(k, f) && labels.in_contact(k, f - 1) && labels.in_contact(k, f + 1)) {
+        stance_height.push_back(std::max(0.0, replay.sole_height_m[i]));
+      }
+      int low = points[0];
+      for (int p : points) low = poses.position(f, p).y() < poses.position(f, low).y() ? p : low;
+      if (poses.position(f, low).y() > 0.02 || poses.position(f - 1, low).y() > 0.02) continue;
+      const motion::Vec3 step = poses.position(f, low) - poses.position(f - 1, low);
+      const double v = std::hypot(step.x(), step.z()) / dt;
+      slip_speed.push_back(v);
+      slip_per_frame[f] = std::max(slip_per_frame[f], v);
+    }
+  }
+  const double floating = stance_height.empty() ? 0 : motion::percentile(stance_height, 0.5);
+  a.metrics.push_back(pen);
+  a.metrics.push_back(graded("float", "m", "median height of the soles above the floor while labelled in contact", floating,
+                             0.03, 0.08));
+  Metric slip = graded("foot_slip", "m/s", "median horizontal speed of each foot's lowest point while within 2 cm of the floor",
+                       slip_speed.empty() ? 0 : motion::percentile(slip_speed, 0.5),
+                       0.05 * speed_scale, 0.35 * speed_scale);
+  mark_worst(slip, slip_per_frame, half_window);
+  a.metrics.push_back(slip);
+  double skating = 0;
+  for (double v : slip_speed) skating += v > 0.1 * speed_scale;
+  a.metrics.push_back(graded("skate_ratio", "", "fraction of those frames in which it slides faster than 0.1·√(g·leg)",
+                             slip_speed.empty() ? 0 : skating / slip_speed.size(), 0.15, 0.85));
+  // Jitter: joint jerk, in units of g·√(g/leg), 95th percentile over frames of the mean over points.
+  // Differences over about 1/60 s whatever the frame rate, so 120 fps capture noise is not jerk.
+  const int k = std::max(1, static_cast<int>(std::lround(1.0 / 60 / dt)));
+  const double h = k * dt;
+  std::vector<double> jerk(a.frames, 0);
+  for (int f = 2 * k; f + k < a.frames; ++f) {
+    double sum = 0;
+    for (int p = 0; p < poses.points(); ++p) {
+      const motion::Vec3 j3 = poses.position(f + k, p) - 3 * poses.position(f, p) + 3 * poses.position(f - k, p) -
+                              poses.position(f - 2 * k, p);
+      sum += j3.norm() / (h * h * h);
+    }
+    jerk[f] = sum / poses.points() / (kG * std::sqrt(kG / leg));
+  }
+  Metric jit = graded("jitter", "g·√(g/leg)", "95th percentile of the mean joint jerk", motion::percentile(jerk, 0.95), 40, 150);
+  mark_worst(jit, jerk, half_window);
+  a.metrics.push_back(jit);
+
+  // Dynamic: what the contacts cannot explain, and what they and the joints must do.
+  std::vector<double> force(a.frames), moment(a.frames), torque(a.frames);
+  for (int f = 0; f < a.frames; ++f) {
+    force[f] = id.residual_force_n[f] / id.weight_n;
+    moment[f] = id.residual_moment_nm[f] / (id.weight_n * leg);
+    torque[f] = id.joint_torque_nm[f] / (id.weight_n * leg);
+  }
+  a.residual_force = force;
+  Metric rf = graded("residual_force", "m·g", "90th percentile of the root force the contacts cannot provide",
+                     motion::percentile(force, 0.9), 0.35, 1.5);
+  mark_worst(rf, force, half_window);
+  a.metrics.push_back(rf);
+  Metric rm = graded("residual_moment", "m·g·leg", "90th percentile of the root moment the contacts cannot provide",
+                     motion::percentile(moment, 0.9), 0.35, 1.0);
+  mark_worst(rm, moment, half_window);
+  a.metrics.push_back(rm);
+  a.metrics.push_back(graded("friction_demand", "", "95th percentile of the tangential/normal force ratio the feet need (μ = 0.9)",
+                             motion::percentile(id.friction_demand, 0.95), 0.7, 0));
+  a.metrics.push_back(graded("torque_demand", "m·g·leg", "95th percentile of the largest joint torque",
+                             motion::percentile(torque, 0.95), 1.0, 2.5));
+
+  // Simulation: with the root assist (how much help) and without (does it stay up).
+  if (o.simulate) {
+    sim::TrackingOptions assisted;
+    assisted.assist = true;
+    const sim::TrackingTrace helped = sim::track(model, m, assisted, &id.hinge_torque_nm);
+    const sim::TrackingTrace alone = sim::track(model, m, {}, &id.hinge_torque_nm);
+    a.tracking_error_m = helped.tracking_error_m;
+    a.survived_frames = {helped.survived_frames, alone.survived_frames};
+    a.failure = alone.failure;
+    std::vector<double> assist(a.frames);
+    for (int f = 0; f < a.frames; ++f) assist[f] = helped.assist_force_n[f] / helped.weight_n;
+    // Survival warns but never fails: joint-space PD with leg balance does not yet keep walks up.
+    a.metrics.push_back(graded("survival", "", "fraction of the clip the creature tracks without help before it falls",
+                               static_cast<double>(alone.survived_frames) / std::max(1, alone.frames), 0, 0));
+    a.metrics.back().verdict = alone.survived_frames >= alone.frames - 1 ? Verdict::Pass : Verdict::Warn;
+    // Tracking error and assist effort warn only, for the same reason: the assisted controller's
+    // own shortcomings are part of them.
+    a.metrics.push_back(graded("tracking_error", "m", "median distance of the bodies from the motion, assisted",
+                               motion::percentile(helped.tracking_error_m, 0.5), 0.1 * leg, 0));
+    Metric effort = graded("assist_effort", "m·g", "mean root assist force needed to follow the motion", mean_of(assist), 0.6, 0);
+    mark_worst(effort, assist, half_window);
+    a.metrics.push_back(effort);
+  }
+
+  // Gait: informational for one clip; compared when a source is given.
+  const GaitTiming timing = gait_timing(labels, dt);
+  double hz = 0, duty = 0;
+  int stepping = 0;
+  for (const LimbTiming& limb : timing.limbs) {
+    if (limb.stride_hz > 0) hz += limb.stride_hz, ++stepping;
+    duty += limb.duty_factor / std::max<size_t>(1, timing.limbs.size());
+  }
+  const motion::Vec3 travel = m.root_position(a.frames - 1) - m.root_position(0);
+  const double speed = std::hypot(travel.x(), travel.z()) / std::max(dt, (a.frames - 1) * dt);
+  a.metrics.push_back(graded("stride_frequency", "Hz", "mean stride frequency of the stepping feet", stepping ? hz / stepping : 0, 0, 0));
+  a.metrics.push_back(graded("duty_factor", "", "mean fraction of the time each foot is down", duty, 0, 0));
+  a.metrics.push_back(graded("froude", "", "v²/(g·leg) from the root's average speed", speed * speed / (kG * leg), 0, 0));
+  for (const Metric& metric : a.metrics) a.verdict = std::max(a.verdict, metric.verdict);
+  return a;
+}
+
+void compare_with_source(ClipAnalysis& target, const ClipAnalysis& source, double target_leg_m, double source_leg_m) {
+  for (Metric& m : target.metrics) {
+    if (const Metric* s = source.find(m.id)) m.source_value = s->value;
+  }
+  auto band = [](const std::string& id, const std::string& description, double ratio) {
+    Metric m{id, "", description, ratio, 0, 0, Verdict::Pass, std::nullopt, -1, -1};
+    const double off = std::abs(std::log(std::max(ratio, 1e-9)));
+    m.verdict = off > std::log(2.0) ? Verdict::Fail : off > std::log(1.4) ? Verdict::Warn : Verdict::Pass;
+    return m;
+  };
+  const Metric *ft = target.find("stride_frequency"), *fs = source.find("stride_frequency");
+  if (ft && fs && fs->value > 0 && ft->value > 0) {
+    const double predicted = std::sqrt(source_leg_m / target_leg_m);  // Froude similarity
+    target.metrics.push_back(band("stride_frequency_ratio", "target/source stride frequency over the Froude prediction √(Ls/Lt)",
+                                  ft->value / fs->value / predicted));
+  }
+  const Metric *vt = target.find("froude"), *vs = source.find("froude");
+  if (vt && vs && vs->value > 1e-4) target.metrics.push_back(band("speed_ratio", "target/source Froude number", vt->value / vs->value));
+  for (const Metric& metric : target.metrics) target.verdict = std::max(target.verdict, metric.verdict);
+}
+
+}  // namespace puppetry::metrics

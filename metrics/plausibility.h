@@ -1,0 +1,57 @@
+// Plausibility of a motion for its creature: kinematic, dynamic and simulation metrics with
+// units and verdicts, computed the same way for a source motion when there is one.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "models/mjcf.h"
+#include "motion/contacts.h"
+#include "motion/motion.h"
+#include "motion/roles.h"
+
+namespace puppetry::metrics {
+
+enum class Verdict { Pass, Warn, Fail };
+const char* verdict_name(Verdict v);  // "pass", "warn", "fail"
+
+struct Metric {
+  std::string id, unit, description;
+  double value = 0;
+  double warn = 0, fail = 0;             // thresholds (value above warn warns, above fail fails); fail 0: never fails
+  Verdict verdict = Verdict::Pass;
+  std::optional<double> source_value;
+  int worst_begin = -1, worst_end = -1;  // frames of the worst window (for failing and warning metrics)
+};
+
+struct ClipAnalysis {
+  std::vector<Metric> metrics;
+  Verdict verdict = Verdict::Pass;
+  // Traces for the report's plots.
+  int frames = 0, feet = 0;
+  double frame_time_s = 0;
+  std::vector<std::string> foot_names;
+  std::vector<double> sole_height_m;       // [frame * feet + foot]
+  std::vector<uint8_t> contact;            // [frame * feet + foot], the motion core's labels
+  std::vector<uint8_t> sim_contact;        // [frame * feet + foot], soles touching in the kinematic replay
+  std::vector<double> residual_force;      // per frame, × m·g
+  std::vector<double> tracking_error_m;    // per frame, assisted rollout
+  std::vector<int> survived_frames;        // {assisted, unassisted}
+  std::string failure;                     // why the unassisted rollout ended
+  const Metric* find(const std::string& id) const;
+};
+
+struct AnalysisOptions {
+  bool simulate = true;  // forward tracking rollouts (the slowest part)
+};
+
+// `motion` canonical (normalise()), `spec` its body (models::body_spec), `roles` its roles with one
+// foot per foot of the spec, in order.
+ClipAnalysis analyse_clip(const motion::Motion& motion, const models::BodySpec& spec, const motion::Roles& roles,
+                          const AnalysisOptions& options = {});
+
+// Adds the source's values and the source-versus-target metrics (stride frequency against the
+// Froude prediction, speed ratio, contact correlation) to `target`.
+void compare_with_source(ClipAnalysis& target, const ClipAnalysis& source, double target_leg_m, double source_leg_m);
+
+}  // namespace puppetry::metrics

@@ -1,0 +1,159 @@
+#include "metrics/report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "metrics/strip.h"
+#include "metrics/svg.h"
+#include "motion/contacts.h"
+
+namespace puppetry::metrics {
+
+namespace {
+
+std::string fmt(double v, const char* pattern = "%.3g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, pattern, v);
+  return buf;
+}
+
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+
+// A time plot of one or more series with optional bands under it (one row per band series).
+std::string time_plot(const std::string& title, double seconds, const std::vector<std::vector<double>>& series,
+                      const std::vector<std::string>& names, const std::string& unit,
+                      const std::vector<std::vector<uint8_t>>& bands = {}, const std::vector<std::string>& band_names = {}) {
+  const double w = 900, h = 170, left = 110, top = 24, bar = 8;
+  Svg svg(w + left + 20, top + h + 30 + bands.size() * (bar + 3) + 10);
+  svg.text(left, 16, title, 13);
+  double hi = 1e-9, lo = 0;
+  for (const auto& s : series) {
+    for (double v : s) hi = std::max(hi, v), lo = std::min(lo, v);
+  }
+  svg.rect(left, top, w, h, "#f6f6f6");
+  auto x = [&](size_t i, size_t n) { return left + w * (n > 1 ? static_cast<double>(i) / (n - 1) : 0); };
+  auto y = [&](double v) { return top + h * (1 - (v - lo) / (hi - lo)); };
+  for (size_t k = 0; k < series.size(); ++k) {
+    std::vector<std::pair<double, double>> pts;
+    const size_t n = series[k].size(), step = std::max<size_t>(1, n / 1500);
+    for (size_t i = 0; i < n; i += step) pts.push_back({x(i, n), y(series[k][i])});
+    svg.polyline(pts, kColors[k % 8], 1.4);
+    if (k < names.size()) svg.text(left + w - 4, top + 14 + 12 * k, names[k], 10, "end", kColors[k % 8]);
+  }
+  svg.text(left - 4, top + 8, fmt(hi) + " " + unit, 10, "end");
+  svg.text(left - 4, top + h, fmt(lo) + " " + unit, 10, "end");
+  for (size_t b = 0; b < bands.size(); ++b) {
+    const double by = top + h + 6 + b * (bar + 3);
+    if (b < band_names.size()) svg.text(left - 4, by + bar - 1, band_names[b], 9, "end", "#444");
+    const size_t n = bands[b].size();
+    for (size_t i = 0; i < n;) {
+      if (!bands[b][i]) {
+        ++i;
+        continue;
+      }
+      size_t e = i;
+      while (e < n && bands[b][e]) ++e;
+      svg.rect(x(i, n), by, std::max(1.0, x(e - 1, n) - x(i, n)), bar, kColors[(b / 2) % 8], b % 2 ? 0.45 : 0.9);
+      i = e;
+    }
+  }
+  svg.text(left, top + h + 6 + bands.size() * (bar + 3) + 14, "0 s", 10);
+  svg.text(left + w, top + h + 6 + bands.size() * (bar + 3) + 14, fmt(seconds, "%.1f") + " s", 10, "end");
+  return svg.str();
+}
+
+std::string escape(const std::string& s) { return svg_escape(s); }
+
+}  // namespace
+
+std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
+  nlohmann::json j;
+  j["clip"] = info.clip;
+  j["creature"] = info.creature;
+  if (!info.source.empty()) j["source"] = info.source;
+  j["verdict"] = verdict_name(a.verdict);
+  j["frames"] = a.frames;
+  j["seconds"] = a.frames * a.frame_time_s;
+  nlohmann::json metrics = nlohmann::json::object();
+  for (const Metric& m : a.metrics) {
+    nlohmann::json e;
+    e["value"] = m.value;
+    e["unit"] = m.unit;
+    e["verdict"] = verdict_name(m.verdict);
+    e["description"] = m.description;
+    if (m.warn > 0) e["warn_above"] = m.warn;
+    if (m.fail > 0) e["fail_above"] = m.fail;
+    e["source_value"] = m.source_value ? nlohmann::json(*m.source_value) : nlohmann::json(nullptr);
+    if (m.verdict != Verdict::Pass && m.worst_begin >= 0) {
+      e["worst_window_s"] = {m.worst_begin * a.frame_time_s, m.worst_end * a.frame_time_s};
+    }
+    metrics[m.id] = e;
+  }
+  j["metrics"] = metrics;
+  if (!a.survived_frames.empty()) {
+    j["simulation"] = {{"assisted_frames", a.survived_frames[0]}, {"unassisted_frames", a.survived_frames[1]},
+                       {"unassisted_failure", a.failure}};
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const motion::Motion& motion, const motion::Roles& roles) {
+  const double seconds = a.frames * a.frame_time_s;
+  std::string h = "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry report: " + escape(info.clip) +
+                  "</title><style>body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse}"
+                  "td,th{padding:4px 10px;border-bottom:1px solid #ddd;text-align:left;font-size:13px}"
+                  ".pass{background:#d9f2d9}.warn{background:#fff1c2}.fail{background:#f7c9c9}"
+                  ".badge{display:inline-block;padding:4px 12px;border-radius:4px;font-weight:bold}</style></head><body>\n";
+  h += "<h1>" + escape(info.clip) + "</h1>\n<p>creature: " + escape(info.creature) +
+       (info.source.empty() ? "" : " · source: " + escape(info.source)) + " · " + fmt(seconds, "%.1f") + " s, " +
+       std::to_string(a.frames) + " frames</p>\n";
+  h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
+  if (a.survived_frames.size() == 2) {
+    h += " · unassisted rollout: " + std::to_string(a.survived_frames[1]) + "/" + std::to_string(a.frames) + " frames" +
+         (a.failure.empty() ? "" : " (" + escape(a.failure) + ")");
+  }
+  h += "</p>\n<table><tr><th>metric</th><th>value</th><th>unit</th><th>warn above</th><th>fail above</th><th>source</th>"
+       "<th>verdict</th><th>worst window</th><th>what it measures</th></tr>\n";
+  for (const Metric& m : a.metrics) {
+    h += "<tr class=\"" + std::string(verdict_name(m.verdict)) + "\"><td>" + m.id + "</td><td>" + fmt(m.value) + "</td><td>" +
+         escape(m.unit) + "</td><td>" + (m.warn > 0 ? fmt(m.warn) : "") + "</td><td>" + (m.fail > 0 ? fmt(m.fail) : "") +
+         "</td><td>" + (m.source_value ? fmt(*m.source_value) : "") + "</td><td>" + verdict_name(m.verdict) + "</td><td>" +
+         (m.verdict != Verdict::Pass && m.worst_begin >= 0
+              ? fmt(m.worst_begin * a.frame_time_s, "%.2f") + "–" + fmt(m.worst_end * a.frame_time_s, "%.2f") + " s"
+              : "") +
+         "</td><td>" + escape(m.description) + "</td></tr>\n";
+  }
+  h += "</table>\n";
+  // Foot heights with kinematic (labels) and simulated (replay) contact bands: the gait diagram.
+  std::vector<std::vector<double>> heights(a.feet);
+  std::vector<std::vector<uint8_t>> bands;
+  std::vector<std::string> band_names;
+  for (int k = 0; k < a.feet; ++k) {
+    std::vector<uint8_t> kin(a.frames), sim(a.frames);
+    for (int f = 0; f < a.frames; ++f) {
+      heights[k].push_back(a.sole_height_m[static_cast<size_t>(f) * a.feet + k]);
+      kin[f] = a.contact[static_cast<size_t>(f) * a.feet + k];
+      sim[f] = a.sim_contact[static_cast<size_t>(f) * a.feet + k];
+    }
+    bands.push_back(kin);
+    bands.push_back(sim);
+    band_names.push_back(a.foot_names[k] + " labels");
+    band_names.push_back("replay");
+  }
+  h += "<h2>Feet</h2>\n" + time_plot("sole height above the floor; contact bands: labels (dark) and kinematic replay (light)",
+                                    seconds, heights, a.foot_names, "m", bands, band_names);
+  h += "<h2>Dynamics</h2>\n" + time_plot("residual root force the contacts cannot provide", seconds, {a.residual_force},
+                                        {"residual force"}, "m·g");
+  if (!a.tracking_error_m.empty()) {
+    h += time_plot("tracking error under physics with the root assist", seconds, {a.tracking_error_m}, {"mean body error"}, "m");
+  }
+  const motion::ContactLabels labels = motion::label_contacts(motion, roles);
+  StripOptions so;
+  so.title = info.clip;
+  h += "<h2>Poses</h2>\n" + stick_strip_svg(motion, roles, &labels, so);
+  h += "</body></html>\n";
+  return h;
+}
+
+}  // namespace puppetry::metrics
