@@ -1,6 +1,9 @@
 // puppetry validate: could this motion really happen? Metrics with verdicts, report.json and
 // report.html, for one clip (against its source when given) or a whole folder.
 #include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 
@@ -90,12 +93,16 @@ metrics::ClipAnalysis validate_one(const ValidateCommand& o, const std::string& 
   return a;
 }
 
-void print_summary(const std::string& name, const metrics::ClipAnalysis& a) {
-  std::printf("%-40s %s", name.c_str(), metrics::verdict_name(a.verdict));
+std::string summary_line(const std::string& name, const metrics::ClipAnalysis& a) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%-40s %s", name.c_str(), metrics::verdict_name(a.verdict));
+  std::string line = buf;
   for (const metrics::Metric& m : a.metrics) {
-    if (m.verdict != metrics::Verdict::Pass) std::printf("  %s=%.3g (%s)", m.id.c_str(), m.value, metrics::verdict_name(m.verdict));
+    if (m.verdict == metrics::Verdict::Pass) continue;
+    std::snprintf(buf, sizeof buf, "  %s=%.3g (%s)", m.id.c_str(), m.value, metrics::verdict_name(m.verdict));
+    line += buf;
   }
-  std::printf("\n");
+  return line;
 }
 
 }  // namespace
@@ -119,32 +126,47 @@ Runner add_validate_command(CLI::App& app) {
         if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path().string());
       }
       std::sort(files.begin(), files.end());
-      std::string rows;
-      int failed = 0;
-      for (size_t i = 0; i < files.size(); ++i) {
-        const std::string name = fs::relative(files[i], o->batch).replace_extension("").string();
-        std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, files.size(), name.c_str());
-        try {
-          const metrics::ClipAnalysis a = validate_one(*o, files[i], (fs::path(o->output) / name).string());
-          print_summary(name, a);
-          rows += "<tr class=\"" + std::string(metrics::verdict_name(a.verdict)) + "\"><td><a href=\"" + name + "/report.html\">" +
-                  name + "</a></td><td>" + metrics::verdict_name(a.verdict) + "</td></tr>\n";
-        } catch (const motion::Error& e) {
-          ++failed;
-          std::printf("%-40s error: %s\n", name.c_str(), e.what());
-          rows += "<tr class=\"fail\"><td>" + name + "</td><td>error: " + e.what() + "</td></tr>\n";
+      // Clips in parallel, one per core; results are printed and listed in file order.
+      std::vector<std::string> lines(files.size()), rows(files.size());
+      std::atomic<size_t> next{0}, done{0};
+      std::atomic<int> failed{0};
+      std::mutex progress;
+      auto worker = [&]() {
+        for (size_t i = next++; i < files.size(); i = next++) {
+          const std::string name = fs::relative(files[i], o->batch).replace_extension("").string();
+          try {
+            const metrics::ClipAnalysis a = validate_one(*o, files[i], (fs::path(o->output) / name).string());
+            lines[i] = summary_line(name, a);
+            rows[i] = "<tr class=\"" + std::string(metrics::verdict_name(a.verdict)) + "\"><td><a href=\"" + name +
+                      "/report.html\">" + name + "</a></td><td>" + metrics::verdict_name(a.verdict) + "</td></tr>\n";
+          } catch (const std::exception& e) {
+            ++failed;
+            lines[i] = name + "  error: " + e.what();
+            rows[i] = "<tr class=\"fail\"><td>" + name + "</td><td>error: " + e.what() + "</td></tr>\n";
+          }
+          const std::lock_guard<std::mutex> lock(progress);
+          std::fprintf(stderr, "[%zu/%zu] %s\n", ++done, files.size(), name.c_str());
         }
+      };
+      std::vector<std::thread> threads;
+      const unsigned cores = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), files.size()));
+      for (unsigned k = 0; k < cores; ++k) threads.emplace_back(worker);
+      for (std::thread& t : threads) t.join();
+      std::string table;
+      for (size_t i = 0; i < files.size(); ++i) {
+        std::printf("%s\n", lines[i].c_str());
+        table += rows[i];
       }
       fs::create_directories(o->output);
       motion::write_file_atomic((fs::path(o->output) / "index.html").string(),
                                 "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry batch</title><style>"
                                 "body{font-family:sans-serif}td{padding:3px 10px}.pass{background:#d9f2d9}.warn{background:#fff1c2}"
-                                ".fail{background:#f7c9c9}</style></head><body><h1>" + o->batch + "</h1><table>\n" + rows +
+                                ".fail{background:#f7c9c9}</style></head><body><h1>" + o->batch + "</h1><table>\n" + table +
                                     "</table></body></html>\n");
       return failed ? kExitFailure : kExitOk;
     }
     const metrics::ClipAnalysis a = validate_one(*o, o->input, o->output);
-    print_summary(o->input, a);
+    std::printf("%s\n", summary_line(o->input, a).c_str());
     return kExitOk;
   };
 }

@@ -21,6 +21,11 @@ echo "== more: a hexapod tripod, a turning dog that starts and stops, a biped fr
   --strip "$out/dog_turn.svg" --summary "$out/dog_turn.json"
 "$puppetry" gait --creature human --gait jog --start --seconds 6 -o "$out/human_jog_start.bvh" --strip "$out/human_jog_start.svg"
 "$puppetry" info "$out/dataset/dog_trot_fr0.45_ph0.00.bvh"
+echo
+echo "== physics: the dog's MuJoCo model, and a validation of the dog trot against its human source"
+"$puppetry" model --creature dog -o "$out/dog.xml"
+"$puppetry" validate "$out/dataset/dog_trot_fr0.45_ph0.00.bvh" --creature dog \
+  --source "$out/dataset/human_jog_fr0.45_ph0.00.bvh" --source-creature human -o "$out/validate_dog_trot"
 data=${PUPPETRY_DATA:-$top/../shared/data}
 if [ -d "$data" ]; then
   echo
@@ -30,5 +35,7 @@ if [ -d "$data" ]; then
     "$top/models/creatures/examples/fox.toml" > "$out/fox.toml"
   "$puppetry" gait --creature "$out/fox.toml" --gait trot --seconds 6 -o "$out/fox_trot.bvh" --strip "$out/fox_trot.svg"
   "$puppetry" strip "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_D1_047z.svg"
+  echo "== validation of every real dog clip (reports in $out/validate_mann/index.html)"
+  "$puppetry" validate --batch "$data/mann-dog/bvh" -o "$out/validate_mann" 2>/dev/null
 fi
-echo "demo outputs in $out (open the .svg strips in a browser)" >&2
+echo "demo outputs in $out (open the .svg strips and report.html files in a browser)" >&2
