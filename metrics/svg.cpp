@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "motion/file_io.h"
+
 namespace puppetry::metrics {
 
 namespace {
@@ -14,19 +16,7 @@ std::string num(double v) {
 
 }  // namespace
 
-std::string svg_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string svg_escape(const std::string& text) { return motion::xml_escape(text); }
 
 Svg::Svg(double w, double h) : width_(w), height_(h) {}
 

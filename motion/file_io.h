@@ -10,5 +10,7 @@ std::string read_file(const std::string& path);
 // Writes `contents` to a temporary file beside `path`, flushes it, then renames it over `path`.
 // Throws std::runtime_error on failure and leaves no partial file behind.
 void write_file_atomic(const std::string& path, std::string_view contents);
+// Text made safe inside XML (and SVG, HTML) content and attribute values: & < > " escaped.
+std::string xml_escape(std::string_view text);
 
 }  // namespace puppetry::motion
