@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "../test_data.h"
 #include "gait_checks.h"
@@ -22,6 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using motion::Vec3;
+
+// `text` with every `from` replaced by `to` (literal strings).
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
 
 std::string temp_file(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("puppetry_creature_test_" + name);
@@ -93,18 +98,18 @@ TEST(BodyPlan, ErrorsNameTheTextLineAndKey) {
     return std::string("no error");
   };
   EXPECT_EQ(error_of(good), "no error");
-  EXPECT_NE(error_of(std::regex_replace(good, std::regex("mass_kg = 25.0"), "")).find("my.toml: missing key 'mass_kg'"),
+  EXPECT_NE(error_of(replace_all(good, "mass_kg = 25.0", "")).find("my.toml: missing key 'mass_kg'"),
             std::string::npos);
-  const std::string kind = error_of(std::regex_replace(good, std::regex("kind = \"quadruped\""), "kind = \"octopod\""));
+  const std::string kind = error_of(replace_all(good, "kind = \"quadruped\"", "kind = \"octopod\""));
   EXPECT_NE(kind.find("my.toml:4: kind: 'octopod' is not one of biped, quadruped, hexapod"), std::string::npos) << kind;
-  EXPECT_NE(error_of(std::regex_replace(good, std::regex("mass_kg = 25.0"), "mass_kg = -3")).find("mass_kg: must be positive"),
+  EXPECT_NE(error_of(replace_all(good, "mass_kg = 25.0", "mass_kg = -3")).find("mass_kg: must be positive"),
             std::string::npos);
-  EXPECT_NE(error_of(std::regex_replace(good, std::regex("ik = \"pantograph\""), "ik = \"spring\"")).find("legs[2].ik"),
+  EXPECT_NE(error_of(replace_all(good, "ik = \"pantograph\"", "ik = \"spring\"")).find("legs[2].ik"),
             std::string::npos);
   EXPECT_NE(error_of(good + "\n[[legs]]\nname = \"fifth\"\njoints = [\"Tail\", \"Tail1\", \"Head\"]\n").find("a quadruped has 4 legs"),
             std::string::npos);
   EXPECT_NE(error_of("name = \"x\"\nkind = [").find("my.toml:2:"), std::string::npos);  // TOML syntax
-  EXPECT_NE(error_of(std::regex_replace(good, std::regex("LeftArm = \\{ x = \\[-80, 80\\]"), "LeftArm = { x = [80, -80]")).find("min is above max"),
+  EXPECT_NE(error_of(replace_all(good, "LeftArm = { x = [-80, 80]", "LeftArm = { x = [80, -80]")).find("min is above max"),
             std::string::npos);
 }
 
@@ -118,21 +123,21 @@ TEST(BodyPlan, JointsMustExistAndChainFromTheHipDown) {
     return std::string("no error");
   };
   const std::string dog = models::builtin_body_plan_text("dog");
-  EXPECT_NE(load_error(std::regex_replace(dog, std::regex("\"LeftUpLeg\", \"LeftLeg\""), "\"LeftUpLeg\", \"LeftKnee\"")).find("no joint named 'LeftKnee'"),
+  EXPECT_NE(load_error(replace_all(dog, "\"LeftUpLeg\", \"LeftLeg\"", "\"LeftUpLeg\", \"LeftKnee\"")).find("no joint named 'LeftKnee'"),
             std::string::npos);
-  EXPECT_NE(load_error(std::regex_replace(dog, std::regex("\"LeftUpLeg\", \"LeftLeg\", \"LeftFoot\""), "\"LeftUpLeg\", \"LeftFoot\", \"LeftLeg\"")).find("is not a child of"),
+  EXPECT_NE(load_error(replace_all(dog, "\"LeftUpLeg\", \"LeftLeg\", \"LeftFoot\"", "\"LeftUpLeg\", \"LeftFoot\", \"LeftLeg\"")).find("is not a child of"),
             std::string::npos);
-  EXPECT_NE(load_error(std::regex_replace(dog, std::regex("Tail1 = 0.015"), "Tial1 = 0.015")).find("radius_m.Tial1: no such joint"),
+  EXPECT_NE(load_error(replace_all(dog, "Tail1 = 0.015", "Tial1 = 0.015")).find("radius_m.Tial1: no such joint"),
             std::string::npos);
-  EXPECT_NE(load_error(std::regex_replace(dog, std::regex("builtin:dog"), "builtin:cat")).find("unknown built-in skeleton"),
+  EXPECT_NE(load_error(replace_all(dog, "builtin:dog", "builtin:cat")).find("unknown built-in skeleton"),
             std::string::npos);
-  EXPECT_NE(load_error(std::regex_replace(dog, std::regex("builtin:dog"), "missing.bvh")).find("missing.bvh"), std::string::npos);
+  EXPECT_NE(load_error(replace_all(dog, "builtin:dog", "missing.bvh")).find("missing.bvh"), std::string::npos);
 }
 
 TEST(BodyPlan, AUserCreatureReusesASkeletonWithItsOwnMass) {
   std::string text = models::builtin_body_plan_text("dog");
-  text = std::regex_replace(text, std::regex("name = \"dog\""), "name = \"big_dog\"");
-  text = std::regex_replace(text, std::regex("mass_kg = 25.0"), "mass_kg = 40.0");
+  text = replace_all(text, "name = \"dog\"", "name = \"big_dog\"");
+  text = replace_all(text, "mass_kg = 25.0", "mass_kg = 40.0");
   const models::Creature c = models::load_creature(temp_file("big_dog.toml", text));
   EXPECT_EQ(c.plan.name, "big_dog");
   const models::MassModel m = models::mass_model(c);
@@ -151,7 +156,7 @@ TEST(BodyPlan, ACreatureFromABvhFileWalks) {
   fs::create_directories(dir);
   motion::write_bvh(dog_cm, (dir / "dog_cm.bvh").string());
   std::string text = models::builtin_body_plan_text("dog");
-  text = std::regex_replace(text, std::regex("builtin:dog"), "dog_cm.bvh");
+  text = replace_all(text, "builtin:dog", "dog_cm.bvh");
   motion::write_file_atomic((dir / "dog_from_bvh.toml").string(), text);
   const models::Creature c = models::load_creature((dir / "dog_from_bvh.toml").string());
   const models::Creature builtin = models::load_creature("dog");
@@ -167,8 +172,8 @@ TEST(BodyPlan, ACreatureFromABvhFileWalks) {
 TEST(BodyPlanShared, TheFoxExampleRestsInItsRestFrameAndTrots) {
   REQUIRE_SHARED_DATA();
   std::string text = motion::read_file(std::string(PUPPETRY_SOURCE_DIR) + "/models/creatures/examples/fox.toml");
-  text = std::regex_replace(text, std::regex("skeleton = \"[^\"]*\""),
-                            "skeleton = \"" + test::shared_file("mesh2motion-cc0/bvh/fox_Rest_Pose.bvh") + "\"");
+  const size_t at = text.find("skeleton = \""), end = text.find('"', at + 12);
+  text.replace(at, end + 1 - at, "skeleton = \"" + test::shared_file("mesh2motion-cc0/bvh/fox_Rest_Pose.bvh") + "\"");
   const models::Creature fox = models::load_creature(temp_file("fox.toml", text));
   EXPECT_EQ(fox.skeleton.joint_count(), 48);
   // Standing: feet on the floor below the hips, the head in front (+Z) and above the hips.

@@ -37,7 +37,9 @@ TEST(Pairs, WritesMatchedClipsAndAManifest) {
     EXPECT_EQ(b["creature"], "dog");
     EXPECT_EQ(a["gait_class"], p["gait_class"]);
     EXPECT_EQ(b["gait_class"], p["gait_class"]);
-    if (p["gait_class"] == "trot") EXPECT_EQ(a["gait"], "jog");  // a biped's trot is a jog
+    if (p["gait_class"] == "trot") {
+      EXPECT_EQ(a["gait"], "jog");  // a biped's trot is a jog
+    }
     for (const nlohmann::json* clip : {&a, &b}) {
       EXPECT_NEAR((*clip)["froude"].get<double>(), p["froude"].get<double>(), 1e-12);
       EXPECT_EQ((*clip)["phase"], p["phase"]);

@@ -97,7 +97,9 @@ TEST(SimReplay, SeesASunkMotionAndFeetOnTheFloor) {
   for (int f = 0; f < sunk.frames; ++f) {
     bool down = false;
     for (int k = 0; k < ok.feet; ++k) down = down || ok.sole_touch[f * ok.feet + k];
-    if (down) EXPECT_GT(sunk.penetration_m[f], 0.049) << f;  // a planted foot is now 5 cm deep
+    if (down) {
+      EXPECT_GT(sunk.penetration_m[f], 0.049) << f;  // a planted foot is now 5 cm deep
+    }
   }
 }
 
