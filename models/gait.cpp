@@ -338,7 +338,6 @@ class Poser {
     return reached;
   }
 
-  const std::vector<Vec3>& world_positions() const { return world_pos_; }
   Vec3 center_of_mass(const MassModel& mass) const {
     return models::center_of_mass(mass, world_pos_.data(), world_rot_.data());
   }

@@ -18,7 +18,6 @@ class BodyPath {
   double speed_factor(double t_s) const;  // 0 standing … 1 at full speed
   Vec3 position(double t_s) const;        // on the floor (y = 0); position(0) = origin
   double heading_rad(double t_s) const;   // heading(0) = 0, facing +Z
-  double stop_time_s() const { return stop_at_s_; }
 
  private:
   double t_min_s_ = 0, dt_s_ = 0, ramp_s_ = 1, stop_at_s_ = 0;
