@@ -41,9 +41,9 @@ void tracking(benchmark::State& state, const std::string& creature) {
   const std::vector<double> torques = sim::inverse_dynamics(s.model, s.motion, s.labels).hinge_torque_nm;
   sim::TrackingOptions o;
   o.assist = true;
-  const double steps = 10.0 / s.model.model->opt.timestep;
   for (auto _ : state) benchmark::DoNotOptimize(sim::track(s.model, s.motion, o, &torques));
-  state.counters["steps/s"] = benchmark::Counter(steps * state.iterations(), benchmark::Counter::kIsRate);
+  // Simulated seconds per wall-clock second: the real-time factor (the 10 s clip, whatever the substeps).
+  state.counters["x_realtime"] = benchmark::Counter(10.0 * state.iterations(), benchmark::Counter::kIsRate);
 }
 
 // The floor under everything: mj_step alone, actuators holding the first frame's pose.
@@ -56,6 +56,7 @@ void bare_step(benchmark::State& state, const std::string& creature) {
   for (int i = 0; i < m->nu; ++i) d->ctrl[i] = qpos[7 + i];
   for (auto _ : state) mj_step(m, d.get());
   state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["x_realtime"] = benchmark::Counter(m->opt.timestep * state.iterations(), benchmark::Counter::kIsRate);
 }
 
 BENCHMARK_CAPTURE(inverse_dynamics, dog_walk, "dog")->Unit(benchmark::kMillisecond);

@@ -24,7 +24,13 @@ void orientation_error(const mjtNum* to, const mjtNum* from, mjtNum* out) {
 
 TrackingTrace track(const Creature& c, const motion::Motion& motion, const TrackingOptions& o,
                     const std::vector<double>* feed_forward) {
-  const mjModel* m = c.model.get();
+  // Whole substeps per frame: the model's time step, shortened so they add up to the frame time
+  // exactly (otherwise the simulation falls behind the reference a little every frame).
+  const double dt = motion.frame_time_s;
+  const int substeps = std::max(1, static_cast<int>(std::ceil(dt / c.model->opt.timestep - 1e-9)));
+  ModelPtr stepped(mj_copyModel(nullptr, c.model.get()));
+  stepped->opt.timestep = dt / substeps;
+  const mjModel* m = stepped.get();
   DataPtr d(mj_makeData(m)), ref(mj_makeData(m));
   const StateTrajectory s = state_trajectory(c, motion, 2);
   const ReplayTrace kinematic = kinematic_replay(c, motion);
@@ -44,8 +50,6 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   std::copy_n(s.qpos.data(), nq, d->qpos);
   std::copy_n(s.qvel.data(), nv, d->qvel);
   mj_forward(m, d.get());
-  const double dt = motion.frame_time_s;
-  const int substeps = std::max(1, static_cast<int>(std::lround(dt / m->opt.timestep)));
   const double mass = mj_getTotalmass(m), w = 2 * M_PI * o.assist_hz;
   const double kp_force = mass * w * w, kv_force = 2 * mass * w;
   const double inertia = 0.1 * mass * leg * leg, kp_moment = inertia * w * w, kv_moment = 2 * inertia * w;
