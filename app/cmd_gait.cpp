@@ -60,10 +60,12 @@ void print_pair_summary(const models::PairSet& set, const models::PairOptions& o
 
 }  // namespace
 
-void write_strip(const std::string& path, const motion::Motion& m, const motion::Roles& roles, const std::string& title) {
+void write_strip(const std::string& path, const motion::Motion& m, const motion::Roles& roles, const std::string& title,
+                 int panels) {
   const motion::ContactLabels contacts = motion::label_contacts(m, roles);
   metrics::StripOptions so;
   so.title = title;
+  so.panels = panels;
   motion::write_file_atomic(path, metrics::stick_strip_svg(m, roles, &contacts, so));
 }
 

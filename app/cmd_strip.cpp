@@ -1,9 +1,6 @@
 // puppetry strip IN -o OUT.svg: a stick-figure strip with foot heights and contacts, for any clip.
 #include "commands.h"
-#include "metrics/strip.h"
-#include "motion/contacts.h"
 #include "motion/error.h"
-#include "motion/file_io.h"
 #include "motion/roles.h"
 
 namespace puppetry::app {
@@ -34,11 +31,7 @@ Runner add_strip_command(CLI::App& app) {
     motion::RoleOverrides overrides;
     if (!o->roles_file.empty()) overrides = motion::RoleOverrides::read(o->roles_file);
     const motion::Roles roles = motion::detect_roles(m, o->roles_file.empty() ? nullptr : &overrides);
-    const motion::ContactLabels contacts = motion::label_contacts(m, roles);
-    metrics::StripOptions so;
-    so.panels = o->panels;
-    so.title = o->input;
-    motion::write_file_atomic(o->output, metrics::stick_strip_svg(m, roles, &contacts, so));
+    write_strip(o->output, m, roles, o->input, o->panels);
     return kExitOk;
   };
 }

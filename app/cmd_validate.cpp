@@ -63,10 +63,7 @@ Subject subject_of(const std::string& input, const std::string& creature, const 
   }
   m = motion::rest_from_frame(m, best);
   motion::Skeleton& sk = m.skeleton;
-  sk.joints[0].offset = motion::Vec3::Zero();
-  double lowest = 0;
-  for (const motion::Vec3& p : sk.rest_positions()) lowest = std::min(lowest, p.y());
-  sk.joints[0].offset.y() = -lowest;
+  motion::stand_at_origin(sk);
   s.spec = models::body_spec(sk, s.roles);
   s.spec.name = fs::path(input).stem().string();
   s.creature = "derived from the clip (" + std::to_string(s.roles.feet().size()) + " feet, " +

@@ -25,7 +25,8 @@ Runner add_model_command(CLI::App& app);
 Runner add_validate_command(CLI::App& app);
 
 // Writes a stick-figure strip (SVG) of a canonical motion with its contact labels.
-void write_strip(const std::string& path, const motion::Motion& motion, const motion::Roles& roles, const std::string& title);
+void write_strip(const std::string& path, const motion::Motion& motion, const motion::Roles& roles, const std::string& title,
+                 int panels = 6);
 
 // Loads a BVH file, or a built-in sample named "builtin:walk".
 motion::Motion load_input(const std::string& spec);

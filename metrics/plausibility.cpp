@@ -64,8 +64,7 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
   a.frame_time_s = m.frame_time_s;
   for (int foot : labels.feet) a.foot_names.push_back(m.skeleton.joints[foot].name);
   a.sole_height_m = replay.sole_height_m;
-  a.contact = labels.contact;
-  // labels are [foot * frames + frame]; the report wants [frame * feet + foot] like the replay.
+  // Labels are [foot * frames + frame]; the report wants [frame * feet + foot] like the replay.
   a.contact.assign(static_cast<size_t>(a.frames) * a.feet, 0);
   for (int k = 0; k < a.feet; ++k) {
     for (int f = 0; f < a.frames; ++f) a.contact[static_cast<size_t>(f) * a.feet + k] = labels.in_contact(k, f);

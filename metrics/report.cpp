@@ -63,8 +63,6 @@ std::string time_plot(const std::string& title, double seconds, const std::vecto
   return svg.str();
 }
 
-std::string escape(const std::string& s) { return svg_escape(s); }
-
 }  // namespace
 
 std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
@@ -100,29 +98,29 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
 
 std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const motion::Motion& motion, const motion::Roles& roles) {
   const double seconds = a.frames * a.frame_time_s;
-  std::string h = "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry report: " + escape(info.clip) +
+  std::string h = "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry report: " + svg_escape(info.clip) +
                   "</title><style>body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse}"
                   "td,th{padding:4px 10px;border-bottom:1px solid #ddd;text-align:left;font-size:13px}"
                   ".pass{background:#d9f2d9}.warn{background:#fff1c2}.fail{background:#f7c9c9}"
                   ".badge{display:inline-block;padding:4px 12px;border-radius:4px;font-weight:bold}</style></head><body>\n";
-  h += "<h1>" + escape(info.clip) + "</h1>\n<p>creature: " + escape(info.creature) +
-       (info.source.empty() ? "" : " · source: " + escape(info.source)) + " · " + fmt(seconds, "%.1f") + " s, " +
+  h += "<h1>" + svg_escape(info.clip) + "</h1>\n<p>creature: " + svg_escape(info.creature) +
+       (info.source.empty() ? "" : " · source: " + svg_escape(info.source)) + " · " + fmt(seconds, "%.1f") + " s, " +
        std::to_string(a.frames) + " frames</p>\n";
   h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
   if (a.survived_frames.size() == 2) {
     h += " · unassisted rollout: " + std::to_string(a.survived_frames[1]) + "/" + std::to_string(a.frames) + " frames" +
-         (a.failure.empty() ? "" : " (" + escape(a.failure) + ")");
+         (a.failure.empty() ? "" : " (" + svg_escape(a.failure) + ")");
   }
   h += "</p>\n<table><tr><th>metric</th><th>value</th><th>unit</th><th>warn above</th><th>fail above</th><th>source</th>"
        "<th>verdict</th><th>worst window</th><th>what it measures</th></tr>\n";
   for (const Metric& m : a.metrics) {
     h += "<tr class=\"" + std::string(verdict_name(m.verdict)) + "\"><td>" + m.id + "</td><td>" + fmt(m.value) + "</td><td>" +
-         escape(m.unit) + "</td><td>" + (m.warn > 0 ? fmt(m.warn) : "") + "</td><td>" + (m.fail > 0 ? fmt(m.fail) : "") +
+         svg_escape(m.unit) + "</td><td>" + (m.warn > 0 ? fmt(m.warn) : "") + "</td><td>" + (m.fail > 0 ? fmt(m.fail) : "") +
          "</td><td>" + (m.source_value ? fmt(*m.source_value) : "") + "</td><td>" + verdict_name(m.verdict) + "</td><td>" +
          (m.verdict != Verdict::Pass && m.worst_begin >= 0
               ? fmt(m.worst_begin * a.frame_time_s, "%.2f") + "–" + fmt(m.worst_end * a.frame_time_s, "%.2f") + " s"
               : "") +
-         "</td><td>" + escape(m.description) + "</td></tr>\n";
+         "</td><td>" + svg_escape(m.description) + "</td></tr>\n";
   }
   h += "</table>\n";
   // Foot heights with kinematic (labels) and simulated (replay) contact bands: the gait diagram.

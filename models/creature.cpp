@@ -324,10 +324,7 @@ motion::Skeleton skeleton_from_bvh(const BodyPlan& plan, const std::string& path
                     : plan.facing == "-x" ? motion::kPi / 2 : 0;
   rest = motion::rest_from_frame(motion::rotate_about_up(rest, turn), 0);
   motion::Skeleton s = rest.skeleton;
-  s.joints[0].offset = motion::Vec3::Zero();
-  double lowest = 0;
-  for (const motion::Vec3& p : s.rest_positions()) lowest = std::min(lowest, p.y());
-  s.joints[0].offset.y() = -lowest;
+  motion::stand_at_origin(s);
   return s;
 }
 

@@ -321,4 +321,11 @@ Motion rest_from_frame(const Motion& m, int frame) {
   return out;
 }
 
+void stand_at_origin(Skeleton& s) {
+  s.joints[0].offset = Vec3::Zero();
+  double lowest = 0;
+  for (const Vec3& p : s.rest_positions()) lowest = std::min(lowest, p.y());
+  s.joints[0].offset.y() = -lowest;
+}
+
 }  // namespace puppetry::motion

@@ -42,5 +42,7 @@ Motion change_basis(const Motion& motion, const Mat3& rotation);
 // pose: offsets turn into that frame's directions, rotations become relative to it. For rigs
 // whose zero pose is not a pose at all (bones exported along their local +Y).
 Motion rest_from_frame(const Motion& motion, int frame);
+// Sets the root offset so the rest pose stands at the origin with its lowest point on y = 0.
+void stand_at_origin(Skeleton& skeleton);
 
 }  // namespace puppetry::motion

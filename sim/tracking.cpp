@@ -38,7 +38,6 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   t.frames = s.frames;
   t.weight_n = mj_getTotalmass(m) * 9.81;
   t.tracking_error_m.assign(t.frames, 0);
-  t.body_error_m.assign(static_cast<size_t>(t.frames) * c.body_of_joint.size(), 0);
   t.assist_force_n.assign(t.frames, 0);
   t.assist_moment_nm.assign(t.frames, 0);
   if (t.frames < 2) {
@@ -145,7 +144,6 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
       const int b = c.body_of_joint[j];
       mjtNum diff[3];
       mju_sub3(diff, d->xpos + 3 * b, ref->xpos + 3 * b);
-      t.body_error_m[static_cast<size_t>(g) * c.body_of_joint.size() + j] = mju_norm3(diff);
       err += mju_norm3(diff) / c.body_of_joint.size();
     }
     t.tracking_error_m[g] = err;

@@ -26,7 +26,6 @@ struct TrackingTrace {
   std::string failure;              // why it ended early ("" when it did not)
   double weight_n = 0;
   std::vector<double> tracking_error_m;   // per frame: mean distance of the bodies from the reference
-  std::vector<double> body_error_m;       // [frame * joints + joint]: each body's distance from the reference
   std::vector<double> assist_force_n;     // per frame: |root assist force| (0 without assist)
   std::vector<double> assist_moment_nm;   // per frame
   double steps_per_second = 0;            // simulation speed of this rollout (wall clock)

@@ -122,10 +122,7 @@ TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
     const motion::Roles roles = motion::detect_roles(m);
     // Rest the skeleton on its first frame so its body stands (MANN's zero pose lies flat).
     m = motion::rest_from_frame(m, 0);
-    m.skeleton.joints[0].offset = motion::Vec3::Zero();
-    double lowest = 0;
-    for (const motion::Vec3& p : m.skeleton.rest_positions()) lowest = std::min(lowest, p.y());
-    m.skeleton.joints[0].offset.y() = -lowest;
+    motion::stand_at_origin(m.skeleton);
     const metrics::ClipAnalysis a = metrics::analyse_clip(m, models::body_spec(m.skeleton, roles), roles);
     EXPECT_NE(a.verdict, metrics::Verdict::Fail) << metrics::report_json(a, {path, "", ""});
   }
