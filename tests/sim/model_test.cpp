@@ -1,6 +1,7 @@
 // MuJoCo models from skeletons: they compile, weigh what the plan says, reproduce the motion's FK,
 // load in MuJoCo's own tools, and replay motions against the floor.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -57,12 +58,15 @@ TEST_P(BuiltinModel, CompilesWeighsRightAndMatchesTheMotion) {
 
 TEST_P(BuiltinModel, LoadsInMujocoTestxml) {
   const models::Creature c = models::load_creature(GetParam());
-  const std::string path = (fs::temp_directory_path() / ("puppetry_" + GetParam() + ".xml")).string();
+  // testxml writes _tempfile_.xml into its working directory: one directory per case, or parallel cases race.
+  const fs::path dir = fs::temp_directory_path() / ("puppetry_testxml_" + GetParam() + "_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "model.xml").string();
   std::ofstream(path) << models::make_mjcf(models::body_spec(c)).xml;
-  const std::string out = run_command("mujoco-testxml " + path);
+  const std::string out = run_command("cd '" + dir.string() + "' && mujoco-testxml model.xml");
   EXPECT_EQ(out.find("Error"), std::string::npos) << out;
   EXPECT_NE(out.find("Max difference"), std::string::npos) << out;
-  fs::remove(path);
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Builtin, BuiltinModel, ::testing::Values("human", "dog", "hexapod"));
