@@ -28,9 +28,11 @@ Runner add_validate_command(CLI::App& app);
 void write_strip(const std::string& path, const motion::Motion& motion, const motion::Roles& roles, const std::string& title,
                  int panels = 6);
 
-// Loads a BVH file, or a built-in sample named "builtin:walk".
+// Loads a BVH file, or a built-in procedural gait ("builtin:dog-trot"; see builtin_help()).
 motion::Motion load_input(const std::string& spec);
 std::string builtin_help();
+// The creature of a built-in input ("dog" for "builtin:dog-trot"); "" for a file.
+std::string builtin_creature(const std::string& spec);
 
 // --unit and --up, shared by the commands that normalise.
 struct FrameOptions {

@@ -6,10 +6,20 @@
 
 namespace puppetry::app {
 
+namespace {
+// builtin:CREATURE-GAIT, 6 s of a procedural gait; builtin:walk is the human walk.
+std::string builtin_name(const std::string& spec) { return spec == "builtin:walk" ? "human-walk" : spec.substr(8); }
+}  // namespace
+
+std::string builtin_creature(const std::string& spec) {
+  if (spec.rfind("builtin:", 0) != 0) return "";
+  const std::string name = builtin_name(spec);
+  return name.substr(0, name.find('-'));
+}
+
 motion::Motion load_input(const std::string& spec) {
   if (spec.rfind("builtin:", 0) == 0) {
-    // builtin:CREATURE-GAIT, 6 s of a procedural gait; builtin:walk is the human walk.
-    const std::string name = spec == "builtin:walk" ? "human-walk" : spec.substr(8);
+    const std::string name = builtin_name(spec);
     const size_t dash = name.find('-');
     if (dash == std::string::npos) throw motion::Error("unknown built-in motion '" + spec + "' (" + builtin_help() + ")");
     models::GaitOptions o;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "metrics/phase.h"
 #include "models/mjcf.h"
 #include "motion/contacts.h"
 #include "motion/motion.h"
@@ -18,7 +19,9 @@ const char* verdict_name(Verdict v);  // "pass", "warn", "fail"
 struct Metric {
   std::string id, unit, description;
   double value = 0;
-  double warn = 0, fail = 0;             // thresholds (value above warn warns, above fail fails); fail 0: never fails
+  double warn = 0, fail = 0;             // thresholds (value above warn warns, above fail fails); 0: none
+  bool below = false;                    // the thresholds are lower bounds: a value under them warns or fails
+  bool applicable = true;                // false: nothing to measure (no flight, no limits, no stepping); value meaningless
   Verdict verdict = Verdict::Pass;
   std::optional<double> source_value;
   int worst_begin = -1, worst_end = -1;  // frames of the worst window (for failing and warning metrics)
@@ -34,6 +37,11 @@ struct ClipAnalysis {
   std::vector<double> sole_height_m;       // [frame * feet + foot]
   std::vector<uint8_t> contact;            // [frame * feet + foot], the motion core's labels
   std::vector<uint8_t> sim_contact;        // [frame * feet + foot], soles touching in the kinematic replay
+  std::vector<uint8_t> rollout_contact;    // [frame * feet + foot], soles pushing on the floor, assisted rollout
+  std::vector<FootPlace> foot_places;      // per foot
+  GaitPhase phase;                         // from the contact labels
+  std::optional<GaitPhase> source_phase;   // the source's, when compared with one
+  std::vector<std::string> source_foot_names;
   std::vector<double> residual_force;      // per frame, × m·g
   std::vector<double> tracking_error_m;    // per frame, assisted rollout
   std::vector<int> survived_frames;        // {assisted, unassisted}

@@ -1,6 +1,7 @@
 #include "metrics/report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -63,6 +64,57 @@ std::string time_plot(const std::string& title, double seconds, const std::vecto
   return svg.str();
 }
 
+// The feet's relative phases on a stride clock: foot 0 at the top, time running clockwise; small
+// dots per fitted window, big dots their mean, rings the nearest canonical gait at its best shift.
+std::string phase_clock(const std::string& title, const GaitPhase& phase, const std::vector<FootPlace>& places,
+                        const std::vector<std::string>& names) {
+  const double r = 80, cx = 110, cy = 120;
+  Svg svg(440, 250);
+  svg.text(10, 16, title, 13);
+  if (!phase.valid) {
+    svg.text(10, 40, "no stride fits: the feet do not all step", 11);
+    return svg.str();
+  }
+  svg.ring(cx, cy, r, "#999");
+  for (int q = 0; q < 4; ++q) {
+    const double ang = q * M_PI / 2;
+    svg.line(cx + (r - 5) * std::sin(ang), cy - (r - 5) * std::cos(ang), cx + (r + 5) * std::sin(ang), cy - (r + 5) * std::cos(ang), "#999");
+  }
+  auto at = [&](double cycles, double radius) {
+    return std::pair<double, double>{cx + radius * std::sin(2 * M_PI * cycles), cy - radius * std::cos(2 * M_PI * cycles)};
+  };
+  for (const GaitPattern& p : canonical_patterns(places)) {
+    if (p.name != phase.nearest_gait) continue;
+    double s = 0, c = 0;
+    for (size_t k = 0; k < p.touchdown_cycles.size(); ++k) {
+      s += std::sin(2 * M_PI * (phase.relative_cycles[k] - p.touchdown_cycles[k]));
+      c += std::cos(2 * M_PI * (phase.relative_cycles[k] - p.touchdown_cycles[k]));
+    }
+    const double shift = std::atan2(s, c) / (2 * M_PI);
+    for (size_t k = 0; k < p.touchdown_cycles.size(); ++k) {
+      const auto [x, y] = at(p.touchdown_cycles[k] + shift, r);
+      svg.ring(x, y, 9, kColors[k % 8], 1.5);
+    }
+  }
+  for (const std::vector<double>& w : phase.window_relative_cycles) {
+    for (size_t k = 0; k < w.size(); ++k) {
+      const auto [x, y] = at(w[k], r - 14);
+      svg.circle(x, y, 2, kColors[k % 8]);
+    }
+  }
+  for (size_t k = 0; k < phase.relative_cycles.size(); ++k) {
+    const auto [x, y] = at(phase.relative_cycles[k], r);
+    svg.circle(x, y, 5, kColors[k % 8]);
+    svg.text(230, 40 + 14 * k, (k < names.size() ? names[k] : "foot") + "  " + fmt(phase.relative_cycles[k], "%.2f"), 10, "start",
+             kColors[k % 8]);
+  }
+  svg.text(10, 232, "nearest: " + (phase.nearest_gait.empty() ? std::string("none") : phase.nearest_gait) + " (" +
+                        fmt(phase.distance_cycles, "%.2f") + " cycles off) · " + fmt(phase.frequency_hz, "%.2f") + " Hz · " +
+                        std::to_string(phase.fitted_windows) + "/" + std::to_string(phase.windows) + " windows",
+           10);
+  return svg.str();
+}
+
 }  // namespace
 
 std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
@@ -76,12 +128,12 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
   nlohmann::json metrics = nlohmann::json::object();
   for (const Metric& m : a.metrics) {
     nlohmann::json e;
-    e["value"] = m.value;
+    e["value"] = m.applicable ? nlohmann::json(m.value) : nlohmann::json(nullptr);
     e["unit"] = m.unit;
-    e["verdict"] = verdict_name(m.verdict);
+    e["verdict"] = m.applicable ? verdict_name(m.verdict) : "n/a";
     e["description"] = m.description;
-    if (m.warn > 0) e["warn_above"] = m.warn;
-    if (m.fail > 0) e["fail_above"] = m.fail;
+    if (m.warn > 0) e[m.below ? "warn_below" : "warn_above"] = m.warn;
+    if (m.fail > 0) e[m.below ? "fail_below" : "fail_above"] = m.fail;
     e["source_value"] = m.source_value ? nlohmann::json(*m.source_value) : nlohmann::json(nullptr);
     if (m.verdict != Verdict::Pass && m.worst_begin >= 0) {
       e["worst_window_s"] = {m.worst_begin * a.frame_time_s, m.worst_end * a.frame_time_s};
@@ -111,12 +163,15 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
     h += " · unassisted rollout: " + std::to_string(a.survived_frames[1]) + "/" + std::to_string(a.frames) + " frames" +
          (a.failure.empty() ? "" : " (" + svg_escape(a.failure) + ")");
   }
-  h += "</p>\n<table><tr><th>metric</th><th>value</th><th>unit</th><th>warn above</th><th>fail above</th><th>source</th>"
+  h += "</p>\n<table><tr><th>metric</th><th>value</th><th>unit</th><th>warn</th><th>fail</th><th>source</th>"
        "<th>verdict</th><th>worst window</th><th>what it measures</th></tr>\n";
   for (const Metric& m : a.metrics) {
-    h += "<tr class=\"" + std::string(verdict_name(m.verdict)) + "\"><td>" + m.id + "</td><td>" + fmt(m.value) + "</td><td>" +
-         svg_escape(m.unit) + "</td><td>" + (m.warn > 0 ? fmt(m.warn) : "") + "</td><td>" + (m.fail > 0 ? fmt(m.fail) : "") +
-         "</td><td>" + (m.source_value ? fmt(*m.source_value) : "") + "</td><td>" + verdict_name(m.verdict) + "</td><td>" +
+    const std::string bound = m.below ? "&lt; " : "&gt; ";
+    const std::string verdict = m.applicable ? verdict_name(m.verdict) : "n/a";
+    h += "<tr class=\"" + verdict + "\"><td>" + m.id + "</td><td>" + (m.applicable ? fmt(m.value) : "n/a") + "</td><td>" +
+         svg_escape(m.unit) + "</td><td>" + (m.warn > 0 ? bound + fmt(m.warn) : "") + "</td><td>" +
+         (m.fail > 0 ? bound + fmt(m.fail) : "") + "</td><td>" + (m.source_value ? fmt(*m.source_value) : "") + "</td><td>" +
+         verdict + "</td><td>" +
          (m.verdict != Verdict::Pass && m.worst_begin >= 0
               ? fmt(m.worst_begin * a.frame_time_s, "%.2f") + "–" + fmt(m.worst_end * a.frame_time_s, "%.2f") + " s"
               : "") +
@@ -146,6 +201,10 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
   if (!a.tracking_error_m.empty()) {
     h += time_plot("tracking error under physics with the root assist", seconds, {a.tracking_error_m}, {"mean body error"}, "m");
   }
+  h += "<h2>Gait phase</h2>\n<p>Mid-stance of each foot on a stride clock (cycles after the first foot's, clockwise), "
+       "from sinusoid fits to the contact labels.</p>\n" +
+       phase_clock("this clip", a.phase, a.foot_places, a.foot_names);
+  if (a.source_phase) h += phase_clock("source", *a.source_phase, {}, a.source_foot_names);
   const motion::ContactLabels labels = motion::label_contacts(motion, roles);
   StripOptions so;
   so.title = info.clip;

@@ -41,6 +41,11 @@ void Svg::circle(double x, double y, double r, const std::string& fill) {
   body_ += "<circle cx=\"" + num(x) + "\" cy=\"" + num(y) + "\" r=\"" + num(r) + "\" fill=\"" + fill + "\"/>\n";
 }
 
+void Svg::ring(double x, double y, double r, const std::string& stroke, double width) {
+  body_ += "<circle cx=\"" + num(x) + "\" cy=\"" + num(y) + "\" r=\"" + num(r) + "\" fill=\"none\" stroke=\"" + stroke +
+           "\" stroke-width=\"" + num(width) + "\"/>\n";
+}
+
 void Svg::text(double x, double y, const std::string& t, double size, const std::string& anchor, const std::string& fill) {
   body_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-size=\"" + num(size) +
            "\" font-family=\"sans-serif\" text-anchor=\"" + anchor + "\" fill=\"" + fill + "\">" + svg_escape(t) + "</text>\n";

@@ -13,6 +13,7 @@ class Svg {
   void polyline(const std::vector<std::pair<double, double>>& points, const std::string& stroke, double width = 1);
   void rect(double x, double y, double w, double h, const std::string& fill, double opacity = 1);
   void circle(double x, double y, double r, const std::string& fill);
+  void ring(double x, double y, double r, const std::string& stroke, double width = 1);
   // anchor: "start", "middle" or "end".
   void text(double x, double y, const std::string& text, double size_px = 11, const std::string& anchor = "start",
             const std::string& fill = "#222");

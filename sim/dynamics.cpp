@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "sim/support.h"
 
 namespace puppetry::sim {
 
@@ -44,6 +47,18 @@ struct RootWrenchResidual {
     return true;
   }
 };
+
+// The needed root wrench as a world force and its moment about the world origin (the free
+// joint's force is in world axes, its moment about the root in the root's axes).
+Eigen::Matrix<double, 6, 1> world_wrench(const mjData* d, int root, const Eigen::Matrix<double, 6, 1>& needed) {
+  mjtNum local[3] = {needed[3], needed[4], needed[5]}, moment[3];
+  mju_rotVecMat(moment, local, d->xmat + 9 * root);
+  const Eigen::Vector3d r(d->xpos[3 * root], d->xpos[3 * root + 1], d->xpos[3 * root + 2]);
+  Eigen::Matrix<double, 6, 1> w;
+  w.head<3>() = needed.head<3>();
+  w.tail<3>() = Eigen::Vector3d(moment[0], moment[1], moment[2]) + r.cross(needed.head<3>());
+  return w;
+}
 
 }  // namespace
 
@@ -95,11 +110,16 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
   double leg = 0;
   for (double l : labels.leg_length_m) leg += l / std::max<size_t>(1, labels.leg_length_m.size());
   t.leg_length_m = std::max(0.05, leg);
+  t.needed_force_n.assign(t.frames, 0);
   t.residual_force_n.assign(t.frames, 0);
   t.residual_moment_nm.assign(t.frames, 0);
   t.contact_force_n.assign(static_cast<size_t>(t.frames) * t.feet, 0);
   t.friction_demand.assign(t.frames, 0);
   t.joint_torque_nm.assign(t.frames, 0);
+  t.zmp_outside_m.assign(t.frames, std::numeric_limits<double>::quiet_NaN());
+  const int root = c.body_of_joint[0];
+  std::vector<Eigen::Matrix<double, 6, 1>> wrenches(t.frames);
+  std::vector<std::vector<FloorPoint>> supports(t.frames);
   t.hinges = m->nv - 6;
   t.hinge_torque_nm.assign(static_cast<size_t>(t.frames) * t.hinges, 0);
   std::vector<mjtNum> qfrc(m->nv);
@@ -114,15 +134,23 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
     std::vector<Eigen::Matrix<double, 6, 3>> maps;
     std::vector<Eigen::MatrixXd> full_maps;  // the same, onto every dof
     std::vector<int> feet;
+    std::vector<FloorPoint> support;
     for (int k = 0; k < t.feet; ++k) {
-      if (!labels.in_contact(k, f)) continue;
       // Contact points on the floor under the sole: its two ends for a flat sole (heel and toe,
       // so a foot can carry a moment), its centre for a paw.
       const int geom = c.sole_geom[k];
       const mjtNum* centre = d->geom_xpos + 3 * geom;
       const mjtNum* axis = d->geom_xmat + 9 * geom;  // row-major: the local z axis is column 2
       const double half = m->geom_type[geom] == mjGEOM_CAPSULE ? m->geom_size[3 * geom + 1] : 0;
-      for (double end : half > 0 ? std::vector<double>{-half, half} : std::vector<double>{0}) {
+      const std::vector<double> ends = half > 0 ? std::vector<double>{-half, half} : std::vector<double>{0};
+      // The support polygon takes every sole near the floor: the labels leave out slow or rolling feet.
+      for (double end : ends) {
+        if (centre[2] + end * axis[8] - m->geom_size[3 * geom] < o.support_height_m) {
+          support.push_back({centre[0] + end * axis[2], centre[1] + end * axis[5]});
+        }
+      }
+      if (!labels.in_contact(k, f)) continue;
+      for (double end : ends) {
         mjtNum point[3] = {centre[0] + end * axis[2], centre[1] + end * axis[5], 0};
         Eigen::MatrixXd full(m->nv, 3);
         for (int a = 0; a < 3; ++a) {
@@ -137,6 +165,9 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
         feet.push_back(k);
       }
     }
+    wrenches[f] = world_wrench(d.get(), root, needed);
+    t.needed_force_n[f] = needed.head<3>().norm();
+    supports[f] = support;
     Eigen::Matrix<double, 6, 1> residual = needed;
     Eigen::VectorXd hinge(m->nv - 6);
     for (int i = 6; i < m->nv; ++i) hinge[i - 6] = d->qfrc_inverse[i];
@@ -180,6 +211,16 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
     t.joint_torque_nm[f] = hinge.size() ? hinge.cwiseAbs().maxCoeff() : 0;
     t.residual_force_n[f] = residual.head<3>().norm();
     t.residual_moment_nm[f] = residual.tail<3>().norm();
+  }
+  // The zero-moment point, where the needed wrench has no horizontal moment, from the wrench
+  // averaged over ±50 ms: finite-difference accelerations make it jump by decimetres otherwise.
+  const int half = std::max(1, static_cast<int>(std::lround(0.05 / motion.frame_time_s)));
+  for (int f = 0; f < t.frames; ++f) {
+    Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+    const int a = std::max(0, f - half), b = std::min(t.frames - 1, f + half);
+    for (int g = a; g <= b; ++g) w += wrenches[g] / (b - a + 1);
+    if (supports[f].empty() || w[2] < 0.2 * t.weight_n) continue;
+    t.zmp_outside_m[f] = distance_outside_hull_m(supports[f], {-w[4] / w[2], w[3] / w[2]});
   }
   return t;
 }

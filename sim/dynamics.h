@@ -14,17 +14,22 @@ namespace puppetry::sim {
 struct InverseDynamicsOptions {
   double friction = 0.9;       // friction coefficient of the pyramid
   int smooth_frames = 2;       // half-width of the moving average on velocities and accelerations
+  double support_height_m = 0.03;  // sole points this close to the floor make the support polygon
 };
 
 struct InverseDynamicsTrace {
   int frames = 0, feet = 0;
   double weight_n = 0;                       // m·g
   double leg_length_m = 0;                   // moment scale
+  std::vector<double> needed_force_n;        // per frame: |external force the motion needs| = m·|c̈ − g|
   std::vector<double> residual_force_n;      // per frame: |root force the contacts cannot give|
   std::vector<double> residual_moment_nm;    // per frame: |root moment the contacts cannot give|
   std::vector<double> contact_force_n;       // [frame * feet + foot]: fitted contact force magnitude
   std::vector<double> friction_demand;       // per frame: largest |tangential| / normal any foot needs (0 without contact)
   std::vector<double> joint_torque_nm;       // per frame: largest |hinge torque|
+  // Per frame: how far the zero-moment point of the wrench the motion needs lies outside the
+  // support polygon of the soles near the floor (0 inside); NaN with none or under 20% body weight.
+  std::vector<double> zmp_outside_m;
   int hinges = 0;
   std::vector<double> hinge_torque_nm;       // [frame * hinges + i]: the torques that, with the fitted contacts, make the motion
 };

@@ -19,10 +19,22 @@ ReplayTrace kinematic_replay(const Creature& c, const motion::Motion& motion) {
   t.sole_x_m.assign(static_cast<size_t>(t.frames) * t.feet, 0);
   t.sole_y_m.assign(static_cast<size_t>(t.frames) * t.feet, 0);
   t.other_touch.assign(t.frames, 0);
+  t.limit_excess_rad.assign(t.frames, 0);
+  t.limit_joint.assign(t.frames, -1);
+  for (int j = 0; j < m->njnt; ++j) t.limited_hinges += m->jnt_type[j] == mjJNT_HINGE && m->jnt_limited[j];
   std::vector<int> joint_of_body(m->nbody, -1);
   for (size_t j = 0; j < c.body_of_joint.size(); ++j) joint_of_body[c.body_of_joint[j]] = static_cast<int>(j);
   for (int f = 0; f < t.frames; ++f) {
     std::copy(qpos.begin() + static_cast<size_t>(f) * m->nq, qpos.begin() + static_cast<size_t>(f + 1) * m->nq, d->qpos);
+    for (int j = 0; j < m->njnt; ++j) {
+      if (m->jnt_type[j] != mjJNT_HINGE || !m->jnt_limited[j]) continue;
+      const double q = d->qpos[m->jnt_qposadr[j]];
+      const double excess = std::max(m->jnt_range[2 * j] - q, q - m->jnt_range[2 * j + 1]);
+      if (excess > t.limit_excess_rad[f]) {
+        t.limit_excess_rad[f] = excess;
+        t.limit_joint[f] = joint_of_body[m->jnt_bodyid[j]];
+      }
+    }
     mj_kinematics(m, d.get());
     mj_comPos(m, d.get());
     mj_collision(m, d.get());

@@ -17,6 +17,9 @@ struct ReplayTrace {
   std::vector<double> sole_x_m, sole_y_m;  // [frame * feet + foot]: the sole site on the floor plane (MuJoCo x, y)
   std::vector<uint8_t> sole_touch;      // [frame * feet + foot]: the sole geom touches the floor
   std::vector<uint8_t> other_touch;     // per frame: a geom other than a sole touches the floor
+  int limited_hinges = 0;               // hinges with a range in the model
+  std::vector<double> limit_excess_rad; // per frame: furthest any hinge is beyond its range (0 within)
+  std::vector<int> limit_joint;         // per frame: the skeleton joint of that hinge (-1: none)
 };
 
 // `motion` must be of the creature's skeleton, canonical (meters, Y-up).

@@ -40,6 +40,8 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   t.tracking_error_m.assign(t.frames, 0);
   t.assist_force_n.assign(t.frames, 0);
   t.assist_moment_nm.assign(t.frames, 0);
+  t.feet = static_cast<int>(c.sole_geom.size());
+  t.sole_contact.assign(static_cast<size_t>(t.frames) * t.feet, 0);
   if (t.frames < 2) {
     t.survived_frames = t.frames;
     return t;
@@ -147,6 +149,15 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
       err += mju_norm3(diff) / c.body_of_joint.size();
     }
     t.tracking_error_m[g] = err;
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& con = d->contact[i];
+      const int other = con.geom1 == c.floor_geom ? con.geom2 : con.geom2 == c.floor_geom ? con.geom1 : -1;
+      const auto sole = std::find(c.sole_geom.begin(), c.sole_geom.end(), other);
+      if (sole == c.sole_geom.end()) continue;
+      mjtNum wrench[6];
+      mj_contactForce(m, d.get(), i, wrench);
+      if (wrench[0] > 0.02 * t.weight_n) t.sole_contact[static_cast<size_t>(g) * t.feet + (sole - c.sole_geom.begin())] = 1;
+    }
     if (o.assist) continue;
     // Terminations: wandered off, tipped over, or a part other than a sole on the floor where the
     // reference has none there.

@@ -2,6 +2,7 @@
 // With the root assist, a spring-damper holds the root to the reference and its effort says how
 // much help the motion needs; without it, the rollout says whether the creature stays up.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ struct TrackingTrace {
   std::vector<double> tracking_error_m;   // per frame: mean distance of the bodies from the reference
   std::vector<double> assist_force_n;     // per frame: |root assist force| (0 without assist)
   std::vector<double> assist_moment_nm;   // per frame
+  int feet = 0;
+  std::vector<uint8_t> sole_contact;      // [frame * feet + foot]: the sole pushes on the floor with over 2% of m·g
   double steps_per_second = 0;            // simulation speed of this rollout (wall clock)
 };
 

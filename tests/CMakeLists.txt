@@ -29,7 +29,7 @@ target_compile_definitions(sim_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
-add_executable(metrics_tests metrics/validate_test.cpp)
+add_executable(metrics_tests metrics/validate_test.cpp metrics/phase_test.cpp)
 target_link_libraries(metrics_tests PRIVATE puppetry::metrics puppetry::models nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(metrics_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,6 +13,7 @@
 #include "models/gait.h"
 #include "motion/bvh.h"
 #include "motion/edit.h"
+#include "motion/fk.h"
 #include "motion/normalise.h"
 
 namespace puppetry {
@@ -46,12 +47,14 @@ metrics::Verdict verdict_of(const metrics::ClipAnalysis& a, const std::string& i
 TEST(Plausibility, ACleanGaitPassesTheKinematicAndDynamicChecks) {
   const Subject s = dog_walk();
   const metrics::ClipAnalysis a = analyse(s, s.motion, true);
-  for (const char* id : {"penetration", "float", "foot_slip", "skate_ratio", "jitter", "residual_force", "residual_moment",
-                         "torque_demand"}) {
+  for (const char* id : {"penetration", "float", "foot_slip", "skate_ratio", "jitter", "joint_limits", "residual_force",
+                         "residual_moment", "cop_support", "torque_demand", "relative_phase"}) {
     EXPECT_EQ(verdict_of(a, id), metrics::Verdict::Pass) << id << " = " << a.find(id)->value;
   }
   EXPECT_NE(a.verdict, metrics::Verdict::Fail);
   EXPECT_NEAR(a.find("froude")->value, 0.15, 0.03);  // the walk's default Froude number
+  ASSERT_NE(a.find("contact_f1"), nullptr);
+  EXPECT_GT(a.find("contact_f1")->value, 0.5);  // the assisted rollout mostly steps where the labels do
 }
 
 TEST(Plausibility, SlidingFeetAreFootSlip) {
@@ -89,6 +92,59 @@ TEST(Plausibility, JitterIsJitter) {
   EXPECT_EQ(verdict_of(analyse(s, m), "jitter"), metrics::Verdict::Fail);
 }
 
+TEST(Plausibility, AKneeBentBackwardsBreaksTheJointLimits) {
+  const Subject s = dog_walk();
+  EXPECT_EQ(verdict_of(analyse(s, s.motion), "joint_limits"), metrics::Verdict::Pass);
+  motion::Motion m = s.motion;
+  const int knee = m.skeleton.find("LeftLeg");  // flexes −45°…150° about x in the dog's plan
+  ASSERT_GE(knee, 0);
+  for (int f = 0; f < m.frame_count(); ++f) {
+    m.rotation(f, knee) = motion::mul(m.rotation(f, knee), motion::from_angle_axis(-100 * motion::kDegToRad, motion::Vec3::UnitX()));
+  }
+  const metrics::ClipAnalysis a = analyse(s, m);
+  EXPECT_EQ(verdict_of(a, "joint_limits"), metrics::Verdict::Fail) << a.find("joint_limits")->value;
+  EXPECT_NE(a.find("joint_limits")->description.find("LeftLeg"), std::string::npos) << a.find("joint_limits")->description;
+}
+
+TEST(Plausibility, AStandingDogTippedOverItsLeftPawsIsOffBalance) {
+  Subject s = dog_walk();
+  models::GaitOptions o;
+  o.gait = "idle";
+  o.seconds = 3;
+  s.motion = models::generate_gait(s.creature, o).motion;
+  EXPECT_EQ(verdict_of(analyse(s, s.motion), "cop_support"), metrics::Verdict::Pass);
+  // A rigid roll of 30° about the line under the left paws: a statue that must fall.
+  const motion::Poses poses = motion::forward_kinematics(s.motion);
+  const std::vector<int> feet = s.creature.roles().feet();
+  const motion::Vec3 pivot = 0.5 * (poses.position(0, feet[0]) + poses.position(0, feet[2]));  // left fore and hind
+  const motion::Quat roll = motion::from_angle_axis(-30 * motion::kDegToRad, motion::Vec3::UnitZ());  // up tips towards +x, the left
+  motion::Motion m = s.motion;
+  for (int f = 0; f < m.frame_count(); ++f) {
+    m.translation(f, 0) = pivot + motion::rotate(roll, m.translation(f, 0) - pivot);
+    m.rotation(f, 0) = motion::mul(roll, m.rotation(f, 0));
+  }
+  const metrics::ClipAnalysis a = analyse(s, m);
+  EXPECT_EQ(verdict_of(a, "cop_support"), metrics::Verdict::Fail) << a.find("cop_support")->value;
+}
+
+TEST(Plausibility, ARunsFlightsAreBallisticAndInSlowMotionTheyAreNot) {
+  Subject s{models::load_creature("human"), {}};
+  models::GaitOptions o;
+  o.gait = "run";
+  o.seconds = 6;
+  s.motion = models::generate_gait(s.creature, o).motion;
+  const metrics::ClipAnalysis run = analyse(s, s.motion);
+  ASSERT_TRUE(run.find("flight_consistency")->applicable);
+  EXPECT_LT(run.find("flight_consistency")->value, 2.0);
+  // Half speed: each flight lasts twice as long for the same rise and fall, so it falls at g/4.
+  motion::Motion slow = s.motion;
+  slow.frame_time_s *= 2;
+  const metrics::ClipAnalysis a = analyse(s, slow);
+  ASSERT_TRUE(a.find("flight_consistency")->applicable);
+  EXPECT_GT(a.find("flight_consistency")->value, 0.5 * 9.81);
+  EXPECT_EQ(verdict_of(a, "flight_consistency"), metrics::Verdict::Fail) << a.find("flight_consistency")->value;
+}
+
 TEST(Plausibility, ReportsCarryEveryMetricAndTheSourceValues) {
   const Subject s = dog_walk();
   metrics::ClipAnalysis a = analyse(s, s.motion);
@@ -102,8 +158,21 @@ TEST(Plausibility, ReportsCarryEveryMetricAndTheSourceValues) {
   // Same Froude number, stride frequencies in the Froude ratio: both comparisons pass.
   EXPECT_EQ(verdict_of(a, "stride_frequency_ratio"), metrics::Verdict::Pass) << a.find("stride_frequency_ratio")->value;
   EXPECT_EQ(verdict_of(a, "speed_ratio"), metrics::Verdict::Pass) << a.find("speed_ratio")->value;
+  EXPECT_EQ(verdict_of(a, "contact_correlation"), metrics::Verdict::Pass) << a.find("contact_correlation")->value;
+  EXPECT_EQ(a.phase.nearest_gait, "lateral-sequence walk");
+  ASSERT_TRUE(a.source_phase);
+  EXPECT_EQ(a.source_phase->nearest_gait, "walk or run");
   const nlohmann::json j = nlohmann::json::parse(metrics::report_json(a, {"dog walk", "dog", "human walk"}));
-  EXPECT_TRUE(j["metrics"].contains("residual_force"));
+  // Every stable id but the simulation's (this analysis skips the rollouts).
+  for (const char* id : {"penetration", "float", "foot_slip", "skate_ratio", "jitter", "joint_limits", "residual_force",
+                         "residual_moment", "friction_demand", "cop_support", "torque_demand", "flight_consistency",
+                         "stride_frequency", "duty_factor", "relative_phase", "froude", "contact_correlation",
+                         "stride_frequency_ratio", "speed_ratio"}) {
+    EXPECT_TRUE(j["metrics"].contains(id)) << id;
+  }
+  EXPECT_TRUE(j["metrics"]["flight_consistency"]["value"].is_null());  // a walk has no flight
+  EXPECT_EQ(j["metrics"]["flight_consistency"]["verdict"], "n/a");
+  EXPECT_EQ(j["metrics"]["contact_correlation"]["warn_below"], 0.6);
   EXPECT_TRUE(j["metrics"]["penetration"]["source_value"].is_number());
   EXPECT_EQ(j["source"], "human walk");
   const std::string html = metrics::report_html(a, {"dog walk", "dog", "human walk"}, s.motion, s.creature.roles());
