@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "sim/dynamics.h"
 #include "sim/replay.h"
 
@@ -39,6 +41,8 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   t.weight_n = mj_getTotalmass(m) * 9.81;
   t.tracking_error_m.assign(t.frames, 0);
   t.assist_force_n.assign(t.frames, 0);
+  t.root_error_m.assign(t.frames, 0);
+  t.tilt_rad.assign(t.frames, 0);
   t.assist_moment_nm.assign(t.frames, 0);
   t.feet = static_cast<int>(c.sole_geom.size());
   t.sole_contact.assign(static_cast<size_t>(t.frames) * t.feet, 0);
@@ -55,8 +59,14 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   const double kp_force = mass * w * w, kv_force = 2 * mass * w;
   const double inertia = 0.1 * mass * leg * leg, kp_moment = inertia * w * w, kv_moment = 2 * inertia * w;
   const int root = c.body_of_joint[0];
-  std::vector<bool> is_sole(m->ngeom, false);
+  std::vector<bool> is_sole(m->ngeom, false), of_foot(m->ngeom, false);
   for (int g : c.sole_geom) is_sole[g] = true;
+  // A foot's own parts (toes, the paw's capsule) may touch the floor; anything above it may not.
+  for (int g = 0; g < m->ngeom; ++g) {
+    for (int sole : c.sole_geom) {
+      for (int b = m->geom_bodyid[g]; b > 0; b = m->body_parentid[b]) of_foot[g] = of_foot[g] || b == m->geom_bodyid[sole];
+    }
+  }
   // The actuators' gain and damping, so a target velocity can ride on the position target.
   std::vector<double> lead(nu, 0);
   for (int i = 0; i < nu; ++i) lead[i] = m->actuator_gainprm[i * mjNGAIN] > 0 ? -m->actuator_biasprm[i * mjNBIAS + 2] / m->actuator_gainprm[i * mjNGAIN] : 0;
@@ -73,7 +83,6 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
       const int other = con.geom1 == c.floor_geom ? con.geom2 : con.geom2 == c.floor_geom ? con.geom1 : -1;
       if (other >= 0 && is_sole[other] && std::find(touching.begin(), touching.end(), other) == touching.end()) touching.push_back(other);
     }
-    if (!feed_forward) mju_zero(x->qfrc_applied, nv);
     if (touching.empty()) return;
     mjtNum force[3], moment[3], err[3], w_world[3], w_ref[3];
     for (int i = 0; i < 3; ++i) force[i] = kp_b * (r->qpos[i] - x->qpos[i]) + kv_b * (r->qvel[i] - x->qvel[i]);
@@ -81,61 +90,71 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
     mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
     mju_rotVecMat(w_ref, r->qvel + 3, x->xmat + 9 * root);
     for (int i = 0; i < 3; ++i) moment[i] = kp_bm * err[i] + kv_bm * (w_ref[i] - w_world[i]);
-    mjtNum centre[3] = {0, 0, 0};
-    for (int g : touching) mju_addToScl3(centre, x->geom_xpos + 3 * g, 1.0 / touching.size());
-    double spread = 1e-6;
-    for (int g : touching) {
-      mjtNum dlt[3];
-      mju_sub3(dlt, x->geom_xpos + 3 * g, centre);
-      spread += mju_dot3(dlt, dlt);
+    // The soles' forces F_k with ΣF_k = force and Σ(p_k − root) × F_k = moment, least norm.
+    const mjtNum* origin = x->xpos + 3 * root;
+    Eigen::MatrixXd a(6, 3 * touching.size());
+    for (size_t k = 0; k < touching.size(); ++k) {
+      const mjtNum* p = x->geom_xpos + 3 * touching[k];
+      const Eigen::Vector3d l(p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]);
+      Eigen::Matrix3d cross;
+      cross << 0, -l.z(), l.y(), l.z(), 0, -l.x(), -l.y(), l.x(), 0;
+      a.block<3, 3>(0, 3 * k).setIdentity();
+      a.block<3, 3>(3, 3 * k) = cross;
     }
-    for (int g : touching) {
-      mjtNum lever[3], extra[3], f[3];
-      mju_sub3(lever, x->geom_xpos + 3 * g, centre);
-      mju_cross(extra, moment, lever);
-      for (int i = 0; i < 3; ++i) f[i] = force[i] / touching.size() + extra[i] / spread;
+    Eigen::Matrix<double, 6, 1> wrench;
+    wrench << force[0], force[1], force[2], moment[0], moment[1], moment[2];
+    const Eigen::MatrixXd aat = a * a.transpose() + 1e-6 * Eigen::MatrixXd::Identity(6, 6);
+    const Eigen::VectorXd forces = a.transpose() * aat.ldlt().solve(wrench);
+    for (size_t k = 0; k < touching.size(); ++k) {
+      const int g = touching[k];
+      const Eigen::Vector3d f = forces.segment<3>(3 * k);
       mj_jac(m, x, jacp.data(), nullptr, x->geom_xpos + 3 * g, m->geom_bodyid[g]);
       for (int dof = 6; dof < nv; ++dof) {
         x->qfrc_applied[dof] -= jacp[dof] * f[0] + jacp[nv + dof] * f[1] + jacp[2 * nv + dof] * f[2];
       }
     }
   };
-  const auto start = std::chrono::steady_clock::now();
+  // One frame of control and physics, f → f + 1.
   long steps = 0;
-  t.survived_frames = t.frames;
-  for (int f = 0; f + 1 < t.frames && t.failure.empty(); ++f) {
+  auto advance = [&](mjData* x, int f) {
     for (int k = 0; k < substeps; ++k) {
       const double a = static_cast<double>(k) / substeps;
       // Reference state between frames f and f + 1.
       for (int i = 0; i < nq; ++i) ref->qpos[i] = (1 - a) * s.qpos[static_cast<size_t>(f) * nq + i] + a * s.qpos[static_cast<size_t>(f + 1) * nq + i];
       mju_normalize4(ref->qpos + 3);
       for (int i = 0; i < nv; ++i) ref->qvel[i] = (1 - a) * s.qvel[static_cast<size_t>(f) * nv + i] + a * s.qvel[static_cast<size_t>(f + 1) * nv + i];
-      for (int i = 0; i < nu; ++i) d->ctrl[i] = ref->qpos[7 + i] + lead[i] * ref->qvel[6 + i];
+      for (int i = 0; i < nu; ++i) x->ctrl[i] = ref->qpos[7 + i] + lead[i] * ref->qvel[6 + i];
+      mju_zero(x->qfrc_applied, nv);
       if (feed_forward) {
         const size_t H = nv - 6;
         for (size_t i = 0; i < H; ++i) {
-          d->qfrc_applied[6 + i] = (1 - a) * (*feed_forward)[f * H + i] + a * (*feed_forward)[(f + 1) * H + i];
+          x->qfrc_applied[6 + i] = (1 - a) * (*feed_forward)[f * H + i] + a * (*feed_forward)[(f + 1) * H + i];
         }
       }
-      mju_zero(d->xfrc_applied + 6 * root, 6);
-      if (o.balance) balance_with_legs(ref.get(), d.get());
+      mju_zero(x->xfrc_applied + 6 * root, 6);
+      if (o.balance) balance_with_legs(ref.get(), x);
       if (o.assist) {
         mjtNum err[3];
-        orientation_error(ref->qpos + 3, d->qpos + 3, err);
+        orientation_error(ref->qpos + 3, x->qpos + 3, err);
         for (int i = 0; i < 3; ++i) {
-          d->xfrc_applied[6 * root + i] = kp_force * (ref->qpos[i] - d->qpos[i]) + kv_force * (ref->qvel[i] - d->qvel[i]);
+          x->xfrc_applied[6 * root + i] = kp_force * (ref->qpos[i] - x->qpos[i]) + kv_force * (ref->qvel[i] - x->qvel[i]);
         }
         // Free-joint angular velocity is in the body frame; the applied torque is in world.
         mjtNum w_world[3], w_ref_world[3];
-        mju_rotVecMat(w_world, d->qvel + 3, d->xmat + 9 * root);
-        mju_rotVecMat(w_ref_world, ref->qvel + 3, d->xmat + 9 * root);
+        mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
+        mju_rotVecMat(w_ref_world, ref->qvel + 3, x->xmat + 9 * root);
         for (int i = 0; i < 3; ++i) {
-          d->xfrc_applied[6 * root + 3 + i] = kp_moment * err[i] + kv_moment * (w_ref_world[i] - w_world[i]);
+          x->xfrc_applied[6 * root + 3 + i] = kp_moment * err[i] + kv_moment * (w_ref_world[i] - w_world[i]);
         }
       }
-      mj_step(m, d.get());
+      mj_step(m, x);
       ++steps;
     }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  t.survived_frames = t.frames;
+  for (int f = 0; f + 1 < t.frames && t.failure.empty(); ++f) {
+    advance(d.get(), f);
     const int g = f + 1;
     t.assist_force_n[g] = mju_norm3(d->xfrc_applied + 6 * root);
     t.assist_moment_nm[g] = mju_norm3(d->xfrc_applied + 6 * root + 3);
@@ -158,18 +177,20 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
       mj_contactForce(m, d.get(), i, wrench);
       if (wrench[0] > 0.02 * t.weight_n) t.sole_contact[static_cast<size_t>(g) * t.feet + (sole - c.sole_geom.begin())] = 1;
     }
-    if (o.assist) continue;
-    // Terminations: wandered off, tipped over, or a part other than a sole on the floor where the
-    // reference has none there.
     mjtNum diff[3], tilt[3];
     mju_sub3(diff, d->xpos + 3 * root, ref->xpos + 3 * root);
     orientation_error(ref->xquat + 4 * root, d->xquat + 4 * root, tilt);
-    if (mju_norm3(diff) > o.max_root_error * leg) t.failure = "root drifted from the reference";
-    else if (mju_norm3(tilt) > o.max_tilt_rad) t.failure = "root tipped over";
+    t.root_error_m[g] = mju_norm3(diff);
+    t.tilt_rad[g] = mju_norm3(tilt);
+    if (o.assist) continue;
+    // Terminations: wandered off, tipped over, or a part other than a sole on the floor where the
+    // reference has none there.
+    if (t.root_error_m[g] > o.max_root_error * leg) t.failure = "root drifted from the reference";
+    else if (t.tilt_rad[g] > o.max_tilt_rad) t.failure = "root tipped over";
     for (int i = 0; i < d->ncon && t.failure.empty(); ++i) {
       const mjContact& con = d->contact[i];
       const int other = con.geom1 == c.floor_geom ? con.geom2 : con.geom2 == c.floor_geom ? con.geom1 : -1;
-      if (other >= 0 && !is_sole[other] && con.dist < -0.005 && !kinematic.other_touch[g]) {
+      if (other >= 0 && !of_foot[other] && con.dist < -0.005 && !kinematic.other_touch[g]) {
         const int j = std::find(c.body_of_joint.begin(), c.body_of_joint.end(), m->geom_bodyid[other]) - c.body_of_joint.begin();
         t.failure = "body on the floor (" + (j < static_cast<int>(c.body_of_joint.size()) ? c.mjcf.bodies[j] : "?") + ")";
       }

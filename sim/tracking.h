@@ -27,6 +27,8 @@ struct TrackingTrace {
   std::string failure;              // why it ended early ("" when it did not)
   double weight_n = 0;
   std::vector<double> tracking_error_m;   // per frame: mean distance of the bodies from the reference
+  std::vector<double> root_error_m;       // per frame: distance of the root from the reference's
+  std::vector<double> tilt_rad;           // per frame: root orientation error
   std::vector<double> assist_force_n;     // per frame: |root assist force| (0 without assist)
   std::vector<double> assist_moment_nm;   // per frame
   int feet = 0;
