@@ -1,11 +1,10 @@
 #include "sim/dynamics.h"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "sim/contact_fit.h"
 #include "sim/support.h"
 
 namespace puppetry::sim {
@@ -26,27 +25,6 @@ void smooth(std::vector<double>& x, int frames, int width, int half) {
   }
   x.swap(out);
 }
-
-// Root wrench residual of contact forces f_c = fn_c · (n + a_c t1 + b_c t2), with the contacts'
-// 6×3 maps to the root's generalised force (world force, then moment), all scaled.
-struct RootWrenchResidual {
-  const std::vector<Eigen::Matrix<double, 6, 3>>* maps;
-  Eigen::Matrix<double, 6, 1> needed;  // generalised root force the motion needs
-  double force_scale, moment_scale, mu;
-  template <typename T>
-  bool operator()(T const* const* params, T* residual) const {
-    Eigen::Matrix<T, 6, 1> sum = Eigen::Matrix<T, 6, 1>::Zero();
-    for (size_t c = 0; c < maps->size(); ++c) {
-      const T* p = params[c];
-      Eigen::Matrix<T, 3, 1> f(T(mu) * p[1] * p[0], T(mu) * p[2] * p[0], p[0]);  // floor normal +z
-      sum += (*maps)[c].cast<T>() * f;
-    }
-    for (int i = 0; i < 6; ++i) {
-      residual[i] = (T(needed[i]) - sum[i]) / T(i < 3 ? force_scale : moment_scale);
-    }
-    return true;
-  }
-};
 
 // The needed root wrench as a world force and its moment about the world origin (the free
 // joint's force is in world axes, its moment about the root in the root's axes).
@@ -122,7 +100,6 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
   std::vector<std::vector<FloorPoint>> supports(t.frames);
   t.hinges = m->nv - 6;
   t.hinge_torque_nm.assign(static_cast<size_t>(t.frames) * t.hinges, 0);
-  std::vector<mjtNum> qfrc(m->nv);
   for (int f = 0; f < t.frames; ++f) {
     std::copy_n(&s.qpos[static_cast<size_t>(f) * s.nq], s.nq, d->qpos);
     std::copy_n(&s.qvel[static_cast<size_t>(f) * s.nv], s.nv, d->qvel);
@@ -130,83 +107,32 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
     mj_inverse(m.get(), d.get());
     Eigen::Matrix<double, 6, 1> needed;
     for (int i = 0; i < 6; ++i) needed[i] = d->qfrc_inverse[i];
-    // Each planted sole's map from a world force at its floor point to the root's generalised force.
-    std::vector<Eigen::Matrix<double, 6, 3>> maps;
-    std::vector<Eigen::MatrixXd> full_maps;  // the same, onto every dof
-    std::vector<int> feet;
+    // The support polygon takes every sole near the floor: the labels leave out slow or rolling
+    // feet. The contact fit takes the labelled ones.
     std::vector<FloorPoint> support;
+    std::vector<FloorContact> contacts;
     for (int k = 0; k < t.feet; ++k) {
-      // Contact points on the floor under the sole: its two ends for a flat sole (heel and toe,
-      // so a foot can carry a moment), its centre for a paw.
-      const int geom = c.sole_geom[k];
-      const mjtNum* centre = d->geom_xpos + 3 * geom;
-      const mjtNum* axis = d->geom_xmat + 9 * geom;  // row-major: the local z axis is column 2
-      const double half = m->geom_type[geom] == mjGEOM_CAPSULE ? m->geom_size[3 * geom + 1] : 0;
-      const std::vector<double> ends = half > 0 ? std::vector<double>{-half, half} : std::vector<double>{0};
-      // The support polygon takes every sole near the floor: the labels leave out slow or rolling feet.
-      for (double end : ends) {
-        if (centre[2] + end * axis[8] - m->geom_size[3 * geom] < o.support_height_m) {
-          support.push_back({centre[0] + end * axis[2], centre[1] + end * axis[5]});
-        }
+      const std::vector<FloorContact> under = sole_floor_contacts(c, m.get(), d.get(), k);
+      const std::vector<double> heights = sole_end_heights_m(c, m.get(), d.get(), k);
+      for (size_t e = 0; e < under.size(); ++e) {
+        if (heights[e] < o.support_height_m) support.push_back({under[e].x_m, under[e].y_m});
       }
-      if (!labels.in_contact(k, f)) continue;
-      for (double end : ends) {
-        mjtNum point[3] = {centre[0] + end * axis[2], centre[1] + end * axis[5], 0};
-        Eigen::MatrixXd full(m->nv, 3);
-        for (int a = 0; a < 3; ++a) {
-          mjtNum force[3] = {0, 0, 0}, torque[3] = {0, 0, 0};
-          force[a] = 1;
-          std::fill(qfrc.begin(), qfrc.end(), 0);
-          mj_applyFT(m.get(), d.get(), force, torque, point, m->geom_bodyid[geom], qfrc.data());
-          for (int i = 0; i < m->nv; ++i) full(i, a) = qfrc[i];
-        }
-        maps.push_back(full.topRows<6>());
-        full_maps.push_back(full);
-        feet.push_back(k);
-      }
+      if (labels.in_contact(k, f)) contacts.insert(contacts.end(), under.begin(), under.end());
     }
     wrenches[f] = world_wrench(d.get(), root, needed);
     t.needed_force_n[f] = needed.head<3>().norm();
     supports[f] = support;
-    Eigen::Matrix<double, 6, 1> residual = needed;
-    Eigen::VectorXd hinge(m->nv - 6);
-    for (int i = 6; i < m->nv; ++i) hinge[i - 6] = d->qfrc_inverse[i];
-    if (!maps.empty()) {
-      std::vector<std::array<double, 3>> params(maps.size(), {t.weight_n / maps.size(), 0, 0});
-      ceres::Problem problem;
-      auto* cost = new ceres::DynamicAutoDiffCostFunction<RootWrenchResidual, 4>(
-          new RootWrenchResidual{&maps, needed, t.weight_n, t.weight_n * t.leg_length_m, o.friction});
-      std::vector<double*> blocks;
-      for (auto& p : params) {
-        cost->AddParameterBlock(3);
-        blocks.push_back(p.data());
-      }
-      cost->SetNumResiduals(6);
-      problem.AddResidualBlock(cost, nullptr, blocks);
-      for (double* b : blocks) {
-        problem.SetParameterLowerBound(b, 0, 0.0);
-        for (int i = 1; i < 3; ++i) {
-          problem.SetParameterLowerBound(b, i, -M_SQRT1_2);
-          problem.SetParameterUpperBound(b, i, M_SQRT1_2);
-        }
-      }
-      ceres::Solver::Options so;
-      so.max_num_iterations = 50;
-      so.linear_solver_type = ceres::DENSE_QR;
-      so.logging_type = ceres::SILENT;
-      ceres::Solver::Summary summary;
-      ceres::Solve(so, &problem, &summary);
-      for (size_t ci = 0; ci < maps.size(); ++ci) {
-        const auto& p = params[ci];
-        const Eigen::Vector3d force(o.friction * p[1] * p[0], o.friction * p[2] * p[0], p[0]);
-        residual -= maps[ci] * force;
-        hinge -= full_maps[ci].bottomRows(m->nv - 6) * force;
-        t.contact_force_n[static_cast<size_t>(f) * t.feet + feet[ci]] += force.norm();
-        if (p[0] > 1e-3 * t.weight_n) {
-          t.friction_demand[f] = std::max(t.friction_demand[f], o.friction * std::hypot(p[1], p[2]));
-        }
-      }
+    ContactFitOptions fo;
+    fo.friction = o.friction;
+    fo.force_scale_n = t.weight_n;
+    fo.moment_scale_nm = t.weight_n * t.leg_length_m;
+    const ContactFit fit = fit_contact_forces(contacts, Eigen::Map<const Eigen::VectorXd>(d->qfrc_inverse, m->nv), fo);
+    for (size_t ci = 0; ci < contacts.size(); ++ci) {
+      t.contact_force_n[static_cast<size_t>(f) * t.feet + contacts[ci].foot] += fit.forces[ci].norm();
     }
+    t.friction_demand[f] = fit.friction_demand;
+    const Eigen::VectorXd& hinge = fit.hinge_torque;
+    const Eigen::Matrix<double, 6, 1>& residual = fit.root_residual;
     std::copy(hinge.data(), hinge.data() + t.hinges, t.hinge_torque_nm.begin() + static_cast<size_t>(f) * t.hinges);
     t.joint_torque_nm[f] = hinge.size() ? hinge.cwiseAbs().maxCoeff() : 0;
     t.residual_force_n[f] = residual.head<3>().norm();
