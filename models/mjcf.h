@@ -29,7 +29,7 @@ BodySpec body_spec(const Creature& creature);
 BodySpec body_spec(const motion::Skeleton& rest, const motion::Roles& roles, double density_kg_m3 = 1000);
 
 struct MjcfOptions {
-  double timestep_s = 0.002;
+  double timestep_s = 0.0021;  // 8 substeps per 60 fps frame (2.08 ms each): ≥ 10× real time for the dog, stable
   double friction = 0.9;
   double stiffness = 12;        // PD stiffness: this × (subtree weight × lever) per radian
   double damping_ratio = 1.0;   // of critical, from the subtree's inertia about the joint
