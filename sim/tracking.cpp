@@ -56,9 +56,16 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   std::copy_n(s.qvel.data(), nv, d->qvel);
   mj_forward(m, d.get());
   const double mass = mj_getTotalmass(m), w = 2 * M_PI * o.assist_hz;
-  const double kp_force = mass * w * w, kv_force = 2 * mass * w;
-  const double inertia = 0.1 * mass * leg * leg, kp_moment = inertia * w * w, kv_moment = 2 * inertia * w;
   const int root = c.body_of_joint[0];
+  // The body's rotational inertia about its root in the first pose (point masses plus their own
+  // inertia), so the root's springs turn a long dog as firmly as a compact human.
+  double inertia = 0;
+  for (int b = 1; b < m->nbody; ++b) {
+    mjtNum arm[3];
+    mju_sub3(arm, d->xipos + 3 * b, d->xpos + 3 * root);
+    inertia += m->body_mass[b] * mju_dot3(arm, arm) + (m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2]) / 3;
+  }
+  inertia = std::max(inertia, 1e-6);
   std::vector<bool> is_sole(m->ngeom, false), of_foot(m->ngeom, false);
   for (int g : c.sole_geom) is_sole[g] = true;
   // A foot's own parts (toes, the paw's capsule) may touch the floor; anything above it may not.
@@ -74,7 +81,10 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   // the floor by the soles that touch it, as hinge torques −Jᵀ·F (added to the feed-forward).
   const double wb = 2 * M_PI * o.balance_hz, kp_b = mass * wb * wb, kv_b = 2 * mass * wb;
   const double kp_bm = inertia * wb * wb, kv_bm = 2 * inertia * wb;
-  std::vector<mjtNum> jacp(3 * nv);
+  std::vector<mjtNum> jacp(3 * nv), jacr(3 * nv);
+  // How far a sole reaches from its centre: half a flat sole's length (a paw's point carries no moment).
+  std::vector<double> sole_reach_m(m->ngeom, 0);
+  for (int g : c.sole_geom) sole_reach_m[g] = m->geom_type[g] == mjGEOM_CAPSULE ? m->geom_size[3 * g + 1] : 0;
   std::vector<int> touching;
   auto balance_with_legs = [&](const mjData* r, mjData* x) {
     touching.clear();
@@ -90,28 +100,64 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
     mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
     mju_rotVecMat(w_ref, r->qvel + 3, x->xmat + 9 * root);
     for (int i = 0; i < 3; ++i) moment[i] = kp_bm * err[i] + kv_bm * (w_ref[i] - w_world[i]);
-    // The soles' forces F_k with ΣF_k = force and Σ(p_k − root) × F_k = moment, least norm.
+    // The soles' forces F_k (and, for flat soles, moments M_k: an ankle's torque, a shift of the
+    // centre of pressure along the foot) with ΣF_k = force and Σ(p_k − root) × F_k + M_k = moment,
+    // least norm with a moment costing as much as the force that makes it at the sole's end.
     const mjtNum* origin = x->xpos + 3 * root;
-    Eigen::MatrixXd a(6, 3 * touching.size());
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(6, 6 * touching.size());
     for (size_t k = 0; k < touching.size(); ++k) {
-      const mjtNum* p = x->geom_xpos + 3 * touching[k];
+      const int g = touching[k];
+      const mjtNum* p = x->geom_xpos + 3 * g;
       const Eigen::Vector3d l(p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]);
       Eigen::Matrix3d cross;
       cross << 0, -l.z(), l.y(), l.z(), 0, -l.x(), -l.y(), l.x(), 0;
-      a.block<3, 3>(0, 3 * k).setIdentity();
-      a.block<3, 3>(3, 3 * k) = cross;
+      a.block<3, 3>(0, 6 * k).setIdentity();
+      a.block<3, 3>(3, 6 * k) = cross;
+      a.block<3, 3>(3, 6 * k + 3) = sole_reach_m[g] * Eigen::Matrix3d::Identity();
     }
     Eigen::Matrix<double, 6, 1> wrench;
     wrench << force[0], force[1], force[2], moment[0], moment[1], moment[2];
     const Eigen::MatrixXd aat = a * a.transpose() + 1e-6 * Eigen::MatrixXd::Identity(6, 6);
-    const Eigen::VectorXd forces = a.transpose() * aat.ldlt().solve(wrench);
+    const Eigen::VectorXd solution = a.transpose() * aat.ldlt().solve(wrench);
     for (size_t k = 0; k < touching.size(); ++k) {
       const int g = touching[k];
-      const Eigen::Vector3d f = forces.segment<3>(3 * k);
-      mj_jac(m, x, jacp.data(), nullptr, x->geom_xpos + 3 * g, m->geom_bodyid[g]);
+      const Eigen::Vector3d f = solution.segment<3>(6 * k), mo = sole_reach_m[g] * solution.segment<3>(6 * k + 3);
+      mj_jac(m, x, jacp.data(), jacr.data(), x->geom_xpos + 3 * g, m->geom_bodyid[g]);
       for (int dof = 6; dof < nv; ++dof) {
-        x->qfrc_applied[dof] -= jacp[dof] * f[0] + jacp[nv + dof] * f[1] + jacp[2 * nv + dof] * f[2];
+        x->qfrc_applied[dof] -= jacp[dof] * f[0] + jacp[nv + dof] * f[1] + jacp[2 * nv + dof] * f[2] +
+                                jacr[dof] * mo[0] + jacr[nv + dof] * mo[1] + jacr[2 * nv + dof] * mo[2];
       }
+    }
+  };
+  // The root assist as a harness on every body: the acceleration and angular acceleration that
+  // would pull the root onto its reference (springs at assist_hz), given to each body in
+  // proportion to its mass and inertia. A spring on the root body alone would have to be weak to
+  // stay stable (it is light), and then could not turn a long body.
+  mjtNum assist_force[3], assist_moment[3];
+  auto assist_whole_body = [&](const mjData* r, mjData* x) {
+    mjtNum acc[3], err[3], alpha[3], w_world[3], w_ref[3];
+    for (int i = 0; i < 3; ++i) acc[i] = w * w * (r->qpos[i] - x->qpos[i]) + 2 * w * (r->qvel[i] - x->qvel[i]);
+    orientation_error(r->qpos + 3, x->qpos + 3, err);
+    // Free-joint angular velocity is in the body frame.
+    mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
+    mju_rotVecMat(w_ref, r->qvel + 3, x->xmat + 9 * root);
+    for (int i = 0; i < 3; ++i) alpha[i] = w * w * err[i] + 2 * w * (w_ref[i] - w_world[i]);
+    mju_zero3(assist_force);
+    mju_zero3(assist_moment);
+    const mjtNum* origin = x->xpos + 3 * root;
+    for (int b = 1; b < m->nbody; ++b) {
+      mjtNum arm[3], spin[3], f[3], tq[3], lever[3];
+      mju_sub3(arm, x->xipos + 3 * b, origin);
+      mju_cross(spin, alpha, arm);
+      for (int i = 0; i < 3; ++i) f[i] = m->body_mass[b] * (acc[i] + spin[i]);
+      const double own = (m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2]) / 3;
+      mju_scl3(tq, alpha, own);
+      mju_copy3(x->xfrc_applied + 6 * b, f);
+      mju_copy3(x->xfrc_applied + 6 * b + 3, tq);
+      mju_addTo3(assist_force, f);
+      mju_cross(lever, arm, f);
+      mju_addTo3(assist_moment, lever);
+      mju_addTo3(assist_moment, tq);
     }
   };
   // One frame of control and physics, f → f + 1.
@@ -131,22 +177,9 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
           x->qfrc_applied[6 + i] = (1 - a) * (*feed_forward)[f * H + i] + a * (*feed_forward)[(f + 1) * H + i];
         }
       }
-      mju_zero(x->xfrc_applied + 6 * root, 6);
+      mju_zero(x->xfrc_applied, 6 * m->nbody);
       if (o.balance) balance_with_legs(ref.get(), x);
-      if (o.assist) {
-        mjtNum err[3];
-        orientation_error(ref->qpos + 3, x->qpos + 3, err);
-        for (int i = 0; i < 3; ++i) {
-          x->xfrc_applied[6 * root + i] = kp_force * (ref->qpos[i] - x->qpos[i]) + kv_force * (ref->qvel[i] - x->qvel[i]);
-        }
-        // Free-joint angular velocity is in the body frame; the applied torque is in world.
-        mjtNum w_world[3], w_ref_world[3];
-        mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
-        mju_rotVecMat(w_ref_world, ref->qvel + 3, x->xmat + 9 * root);
-        for (int i = 0; i < 3; ++i) {
-          x->xfrc_applied[6 * root + 3 + i] = kp_moment * err[i] + kv_moment * (w_ref_world[i] - w_world[i]);
-        }
-      }
+      if (o.assist) assist_whole_body(ref.get(), x);
       mj_step(m, x);
       ++steps;
     }
@@ -156,8 +189,8 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   for (int f = 0; f + 1 < t.frames && t.failure.empty(); ++f) {
     advance(d.get(), f);
     const int g = f + 1;
-    t.assist_force_n[g] = mju_norm3(d->xfrc_applied + 6 * root);
-    t.assist_moment_nm[g] = mju_norm3(d->xfrc_applied + 6 * root + 3);
+    t.assist_force_n[g] = o.assist ? mju_norm3(assist_force) : 0;
+    t.assist_moment_nm[g] = o.assist ? mju_norm3(assist_moment) : 0;
     std::copy_n(&s.qpos[static_cast<size_t>(g) * nq], nq, ref->qpos);
     mj_kinematics(m, ref.get());
     double err = 0;

@@ -80,7 +80,10 @@ INSTANTIATE_TEST_SUITE_P(Builtin, PhaseOfGait,
                                            NamedGait{"dog", "walk", "lateral-sequence walk"}, NamedGait{"dog", "trot", "trot"},
                                            NamedGait{"dog", "canter", "canter (left lead)"},
                                            NamedGait{"dog", "gallop", "rotary gallop (left lead)"},
-                                           NamedGait{"hexapod", "tripod", "tripod"}, NamedGait{"hexapod", "wave", "wave"}));
+                                           NamedGait{"hexapod", "tripod", "tripod"}, NamedGait{"hexapod", "wave", "wave"}),
+                         [](const ::testing::TestParamInfo<NamedGait>& info) {
+                           return std::string(info.param.creature) + "_" + info.param.gait;
+                         });
 
 TEST(Phase, FootPlacesFollowTheBody) {
   const std::vector<metrics::FootPlace> p = gait_contacts("dog", "walk").places;
