@@ -63,7 +63,7 @@ TEST(InverseDynamics, ThreeTimesTooFastNeedsFarMoreHelp) {
   EXPECT_GT(percentile_of(quick.residual_force_n, 0.9), 3 * normal + 0.2 * quick.weight_n);
 }
 
-TEST(Tracking, TheAssistCarriesAWalkAndAStandingDogNeedsNone) {
+TEST(Tracking, TheAssistCarriesAWalkCloselyAndStandingNeedsNone) {
   for (const char* creature : {"human", "dog"}) {
     const Case c = make(creature, "walk", 4);
     sim::TrackingOptions o;
@@ -71,13 +71,26 @@ TEST(Tracking, TheAssistCarriesAWalkAndAStandingDogNeedsNone) {
     const std::vector<double> torques = analyse(c, c.motion).hinge_torque_nm;
     const sim::TrackingTrace t = sim::track(c.model, c.motion, o, &torques);
     EXPECT_EQ(t.survived_frames, t.frames) << creature;
-    EXPECT_LT(percentile_of(t.tracking_error_m, 0.5), 0.15) << creature;
+    EXPECT_LT(percentile_of(t.tracking_error_m, 0.5), 0.04) << creature;
   }
-  const Case idle = make("dog", "idle", 4);
-  const std::vector<double> torques = analyse(idle, idle.motion).hinge_torque_nm;
-  const sim::TrackingTrace alone = sim::track(idle.model, idle.motion, {}, &torques);
-  EXPECT_EQ(alone.survived_frames, alone.frames) << alone.failure;
-  EXPECT_LT(percentile_of(alone.tracking_error_m, 0.9), 0.03);
+  // Standing on two feet (ankle torques from the flat soles) and on four.
+  for (const char* creature : {"human", "dog"}) {
+    const Case idle = make(creature, "idle", 4);
+    const std::vector<double> torques = analyse(idle, idle.motion).hinge_torque_nm;
+    const sim::TrackingTrace alone = sim::track(idle.model, idle.motion, {}, &torques);
+    EXPECT_EQ(alone.survived_frames, alone.frames) << creature << ": " << alone.failure;
+    EXPECT_LT(percentile_of(alone.tracking_error_m, 0.9), 0.03) << creature;
+  }
+}
+
+TEST(Tracking, AHexapodWalksWithoutHelp) {
+  for (const char* gait : {"tripod", "wave"}) {
+    const Case c = make("hexapod", gait, 4);
+    const std::vector<double> torques = analyse(c, c.motion).hinge_torque_nm;
+    const sim::TrackingTrace alone = sim::track(c.model, c.motion, {}, &torques);
+    EXPECT_EQ(alone.survived_frames, alone.frames) << gait << ": " << alone.failure;
+    EXPECT_LT(percentile_of(alone.tracking_error_m, 0.5), 0.035) << gait;  // measured 1.9 and 2.5 cm (a 10 cm leg)
+  }
 }
 
 TEST(Tracking, AFastMotionNeedsMoreAssist) {
