@@ -74,12 +74,6 @@ std::vector<int> foot_points(const motion::Skeleton& skeleton, int foot) {
 
 std::string fmt_cm(double meters) { return std::to_string(static_cast<int>(std::lround(meters * 100))) + " cm"; }
 
-double mean_of(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0 : s / v.size();
-}
-
 }  // namespace
 
 ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec, const motion::Roles& roles,
@@ -301,7 +295,10 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
     // own shortcomings are part of them.
     a.metrics.push_back(graded("tracking_error", "m", "median distance of the bodies from the motion, assisted",
                                motion::percentile(helped.tracking_error_m, 0.5), 0.1 * leg, 0));
-    Metric effort = graded("assist_effort", "m·g", "mean root assist force needed to follow the motion", mean_of(assist), 0.6, 0);
+    // The median: where the motion pushes a part into the floor (a sitting rump), the harness fights
+    // the contact and a mean would be that fight's.
+    Metric effort = graded("assist_effort", "m·g", "median force of the assist harness needed to follow the motion",
+                           motion::percentile(assist, 0.5), 0.6, 0);
     mark_worst(effort, assist, half_window);
     a.metrics.push_back(effort);
     // Do the simulated soles push on the floor when the labels say they are down? Warns only, like

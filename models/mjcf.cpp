@@ -376,7 +376,8 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
   x += "  <default>\n";
   // Without self-collision the creature's geoms only meet the floor (contype 1 against the floor's
   // conaffinity 1, never each other).
-  x += "    <geom density=\"" + num(density) + "\" friction=\"" + num(o.friction) + " 0.005 0.0001\" condim=\"3\"" +
+  x += "    <geom density=\"" + num(density) + "\" friction=\"" + num(o.friction) + " 0.005 0.0001\" condim=\"3\" solref=\"" +
+       num(o.contact_timeconst_s) + " 1\"" +
        (o.self_collision ? "" : " contype=\"1\" conaffinity=\"0\"") + " rgba=\"0.75 0.6 0.45 1\"/>\n";
   x += "    <default class=\"sole\"><geom rgba=\"0.3 0.3 0.3 1\"/></default>\n";
   x += "  </default>\n";

@@ -31,6 +31,9 @@ BodySpec body_spec(const motion::Skeleton& rest, const motion::Roles& roles, dou
 struct MjcfOptions {
   double timestep_s = 0.0021;  // 8 substeps per 60 fps frame (2.08 ms each): ≥ 10× real time for the dog, stable
   double friction = 0.9;
+  // Contact stiffness as MuJoCo's solref time constant: half MuJoCo's default 0.02 s, so a standing
+  // creature sinks millimetres rather than a centimetre; at least twice the time step.
+  double contact_timeconst_s = 0.01;
   double stiffness = 12;        // PD stiffness: this × (subtree weight × lever) per radian
   double damping_ratio = 1.0;   // of critical, from the subtree's inertia about the joint
   bool self_collision = true;   // parts collide with each other (neighbours never do)
