@@ -127,7 +127,9 @@ Runner add_validate_command(CLI::App& app) {
       }
       std::sort(files.begin(), files.end());
       // Clips in parallel, one per core; results are printed and listed in file order.
-      std::vector<std::string> lines(files.size()), rows(files.size());
+      std::vector<std::string> lines(files.size());
+      std::vector<metrics::ClipAnalysis> analyses(files.size());
+      std::vector<metrics::IndexRow> rows(files.size());
       std::atomic<size_t> next{0}, done{0};
       std::atomic<int> failed{0};
       std::mutex progress;
@@ -135,14 +137,13 @@ Runner add_validate_command(CLI::App& app) {
         for (size_t i = next++; i < files.size(); i = next++) {
           const std::string name = fs::relative(files[i], o->batch).replace_extension("").string();
           try {
-            const metrics::ClipAnalysis a = validate_one(*o, files[i], (fs::path(o->output) / name).string());
-            lines[i] = summary_line(name, a);
-            rows[i] = "<tr class=\"" + std::string(metrics::verdict_name(a.verdict)) + "\"><td><a href=\"" + name +
-                      "/report.html\">" + name + "</a></td><td>" + metrics::verdict_name(a.verdict) + "</td></tr>\n";
+            analyses[i] = validate_one(*o, files[i], (fs::path(o->output) / name).string());
+            lines[i] = summary_line(name, analyses[i]);
+            rows[i] = {name, name + "/report.html", "", &analyses[i]};
           } catch (const std::exception& e) {
             ++failed;
             lines[i] = name + "  error: " + e.what();
-            rows[i] = "<tr class=\"fail\"><td>" + name + "</td><td>error: " + e.what() + "</td></tr>\n";
+            rows[i] = {name, "", e.what(), nullptr};
           }
           const std::lock_guard<std::mutex> lock(progress);
           std::fprintf(stderr, "[%zu/%zu] %s\n", ++done, files.size(), name.c_str());
@@ -152,17 +153,9 @@ Runner add_validate_command(CLI::App& app) {
       const unsigned cores = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), files.size()));
       for (unsigned k = 0; k < cores; ++k) threads.emplace_back(worker);
       for (std::thread& t : threads) t.join();
-      std::string table;
-      for (size_t i = 0; i < files.size(); ++i) {
-        std::printf("%s\n", lines[i].c_str());
-        table += rows[i];
-      }
+      for (const std::string& line : lines) std::printf("%s\n", line.c_str());
       fs::create_directories(o->output);
-      motion::write_file_atomic((fs::path(o->output) / "index.html").string(),
-                                "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry batch</title><style>"
-                                "body{font-family:sans-serif}td{padding:3px 10px}.pass{background:#d9f2d9}.warn{background:#fff1c2}"
-                                ".fail{background:#f7c9c9}</style></head><body><h1>" + o->batch + "</h1><table>\n" + table +
-                                    "</table></body></html>\n");
+      motion::write_file_atomic((fs::path(o->output) / "index.html").string(), metrics::index_html(o->batch, rows));
       return failed ? kExitFailure : kExitOk;
     }
     const metrics::ClipAnalysis a = validate_one(*o, o->input, o->output);

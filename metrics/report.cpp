@@ -213,4 +213,48 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
   return h;
 }
 
+std::string index_html(const std::string& title, const std::vector<IndexRow>& rows) {
+  int count[4] = {0, 0, 0, 0};  // pass, warn, fail, error
+  std::string table =
+      "<table><tr><th>clip</th><th>verdict</th><th>seconds</th><th>fails</th><th>warns</th><th>residual force (m·g)</th>"
+      "<th>ZMP outside</th><th>foot slip (m/s)</th><th>unassisted</th><th>gait</th></tr>\n";
+  auto value = [](const ClipAnalysis& a, const char* id, const char* pattern) {
+    const Metric* m = a.find(id);
+    return m && m->applicable ? fmt(m->value, pattern) : std::string();
+  };
+  for (const IndexRow& r : rows) {
+    if (!r.analysis) {
+      ++count[3];
+      table += "<tr class=\"fail\"><td>" + svg_escape(r.name) + "</td><td>error</td><td colspan=\"8\">" + svg_escape(r.error) +
+               "</td></tr>\n";
+      continue;
+    }
+    const ClipAnalysis& a = *r.analysis;
+    ++count[static_cast<int>(a.verdict)];
+    std::string fails, warns;
+    for (const Metric& m : a.metrics) {
+      if (!m.applicable || m.verdict == Verdict::Pass) continue;
+      std::string& list = m.verdict == Verdict::Fail ? fails : warns;
+      list += (list.empty() ? "" : ", ") + m.id;
+    }
+    const std::string verdict = verdict_name(a.verdict);
+    table += "<tr class=\"" + verdict + "\"><td><a href=\"" + svg_escape(r.link) + "\">" + svg_escape(r.name) + "</a></td><td>" + verdict +
+             "</td><td>" + fmt(a.frames * a.frame_time_s, "%.1f") + "</td><td>" + fails + "</td><td>" + warns + "</td><td>" +
+             value(a, "residual_force", "%.2f") + "</td><td>" + value(a, "cop_support", "%.2f") + "</td><td>" +
+             value(a, "foot_slip", "%.3f") + "</td><td>" +
+             (a.survived_frames.size() == 2 ? fmt(100.0 * a.survived_frames[1] / std::max(1, a.frames), "%.0f") + " %" : "") +
+             "</td><td>" + svg_escape(a.phase.nearest_gait) + "</td></tr>\n";
+  }
+  table += "</table>\n";
+  return "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry batch: " + svg_escape(title) +
+         "</title><style>body{font-family:sans-serif;margin:24px}table{border-collapse:collapse}"
+         "td,th{padding:4px 10px;border-bottom:1px solid #ddd;text-align:left;font-size:13px}"
+         ".pass{background:#d9f2d9}.warn{background:#fff1c2}.fail{background:#f7c9c9}</style></head><body>\n<h1>" +
+         svg_escape(title) + "</h1>\n<p>" + std::to_string(rows.size()) + " clips: " + std::to_string(count[0]) + " pass, " +
+         std::to_string(count[1]) + " warn, " + std::to_string(count[2]) + " fail" +
+         (count[3] ? ", " + std::to_string(count[3]) + " could not be read" : std::string()) +
+         ". ZMP outside: share of stance frames whose zero-moment point is off the support polygon; unassisted: how much "
+         "of the clip the creature tracks without help.</p>\n" + table + "</body></html>\n";
+}
+
 }  // namespace puppetry::metrics

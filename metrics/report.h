@@ -2,6 +2,7 @@
 // value and worst window) and a self-contained report.html (verdict table, SVG plots, strip).
 #pragma once
 #include <string>
+#include <vector>
 
 #include "metrics/plausibility.h"
 #include "motion/motion.h"
@@ -17,5 +18,14 @@ std::string report_json(const ClipAnalysis& analysis, const ReportInfo& info);
 // `motion` and `roles` draw the stick-figure strip.
 std::string report_html(const ClipAnalysis& analysis, const ReportInfo& info, const motion::Motion& motion,
                         const motion::Roles& roles);
+
+// A batch's index.html: one row per clip, linking `link` (its report.html), with its verdict, length,
+// the metrics that warn or fail, and a few headline values. A clip that could not be analysed has
+// `error` set instead.
+struct IndexRow {
+  std::string name, link, error;
+  const ClipAnalysis* analysis = nullptr;
+};
+std::string index_html(const std::string& title, const std::vector<IndexRow>& rows);
 
 }  // namespace puppetry::metrics

@@ -247,6 +247,29 @@ TEST(CliModel, WritesTheMujocoModelOfACreatureOrAClip) {
   fs::remove(xml);
 }
 
+TEST(CliValidate, ABatchListsEveryClipAndNamesTheUnreadable) {
+  const std::string in = tmp("batch_in"), out = tmp("batch_out");
+  fs::remove_all(in);
+  fs::remove_all(out);
+  fs::create_directories(in + "/sub");
+  ASSERT_EQ(run("gait --creature dog --gait trot --seconds 3 -o " + in + "/trot.bvh").status, 0);
+  ASSERT_EQ(run("gait --creature human --gait walk --seconds 3 -o " + in + "/sub/walk.bvh").status, 0);
+  std::ofstream(in + "/broken.bvh") << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n";
+  const Result r = run("validate --batch " + in + " --no-sim -o " + out);
+  EXPECT_EQ(r.status, 1) << r.err;  // one clip could not be read
+  std::ifstream f(out + "/index.html");
+  const std::string html((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("3 clips"), std::string::npos) << html;
+  EXPECT_NE(html.find("could not be read"), std::string::npos);
+  EXPECT_NE(html.find("href=\"trot/report.html\""), std::string::npos);
+  EXPECT_NE(html.find("href=\"sub/walk/report.html\""), std::string::npos);
+  EXPECT_NE(html.find("broken.bvh"), std::string::npos);  // the error names the file
+  EXPECT_TRUE(fs::exists(out + "/sub/walk/report.json"));
+  EXPECT_NE(html.find("trot</td>"), std::string::npos) << "the trot's gait phase is named";
+  fs::remove_all(in);
+  fs::remove_all(out);
+}
+
 TEST(CliValidate, WritesReportsAndRefusesBadInput) {
   const std::string dir = tmp("validate");
   fs::remove_all(dir);
