@@ -1,6 +1,6 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres REQUIRED)
-add_library(puppetry_metrics gait_timing.cpp phase.cpp plausibility.cpp report.cpp strip.cpp svg.cpp)
+add_library(puppetry_metrics body_metrics.cpp gait_timing.cpp grading.cpp phase.cpp plausibility.cpp report.cpp strip.cpp svg.cpp)
 add_library(puppetry::metrics ALIAS puppetry_metrics)
 set_target_properties(puppetry_metrics PROPERTIES EXPORT_NAME metrics OUTPUT_NAME puppetry_metrics)
 target_include_directories(puppetry_metrics PUBLIC

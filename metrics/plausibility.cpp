@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "metrics/body_metrics.h"
 #include "metrics/gait_timing.h"
+#include "metrics/grading.h"
 #include "motion/fk.h"
 #include "motion/stats.h"
 #include "sim/dynamics.h"
@@ -24,55 +26,6 @@ const Metric* ClipAnalysis::find(const std::string& id) const {
 namespace {
 
 constexpr double kG = 9.81;
-constexpr double kMinFlight_s = 0.04;
-constexpr double kSupportMargin = 0.2;  // × leg length: feet have width, accelerations are filtered
-
-// The window of ±`half` frames around the worst frame of a per-frame series.
-void mark_worst(Metric& m, const std::vector<double>& series, int half) {
-  if (series.empty()) return;
-  const int worst = static_cast<int>(std::max_element(series.begin(), series.end()) - series.begin());
-  m.worst_begin = std::max(0, worst - half);
-  m.worst_end = std::min(static_cast<int>(series.size()) - 1, worst + half);
-}
-
-Metric graded(const std::string& id, const std::string& unit, const std::string& description, double value, double warn,
-              double fail) {
-  Metric m;
-  m.id = id, m.unit = unit, m.description = description, m.value = value, m.warn = warn, m.fail = fail;
-  if (fail > 0 && value > fail) m.verdict = Verdict::Fail;
-  else if (warn > 0 && value > warn) m.verdict = Verdict::Warn;
-  return m;
-}
-
-// Higher is better: a value under `warn` warns, under `fail` fails.
-Metric graded_below(const std::string& id, const std::string& unit, const std::string& description, double value, double warn,
-                    double fail) {
-  Metric m = graded(id, unit, description, value, 0, 0);
-  m.warn = warn, m.fail = fail, m.below = true;
-  if (fail > 0 && value < fail) m.verdict = Verdict::Fail;
-  else if (warn > 0 && value < warn) m.verdict = Verdict::Warn;
-  return m;
-}
-
-// Nothing to measure in this clip: reported, never graded.
-Metric not_applicable(const std::string& id, const std::string& unit, const std::string& description) {
-  Metric m = graded(id, unit, description, 0, 0, 0);
-  m.applicable = false;
-  return m;
-}
-
-// A foot joint, the joints below it and their end sites (as FK point indices).
-std::vector<int> foot_points(const motion::Skeleton& skeleton, int foot) {
-  std::vector<int> points = {foot};
-  for (size_t q = 0; q < points.size(); ++q) {
-    if (points[q] >= skeleton.joint_count()) continue;
-    for (int child : skeleton.children(points[q])) points.push_back(child);
-    for (int e : skeleton.end_sites_of(points[q])) points.push_back(skeleton.joint_count() + e);
-  }
-  return points;
-}
-
-std::string fmt_cm(double meters) { return std::to_string(static_cast<int>(std::lround(meters * 100))) + " cm"; }
 
 }  // namespace
 
@@ -165,25 +118,7 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
   Metric jit = graded("jitter", "g·√(g/leg)", "95th percentile of the mean joint jerk", motion::percentile(jerk, 0.95), 40, 150);
   mark_worst(jit, jerk, half_window);
   a.metrics.push_back(jit);
-  // Joint limits of the body plan, 2° of slack for the Euler decomposition's rounding.
-  if (replay.limited_hinges == 0) {
-    a.metrics.push_back(not_applicable("joint_limits", "", "fraction of frames with a hinge over 2° beyond its range (no limits)"));
-  } else {
-    constexpr double kSlackRad = 2 * M_PI / 180;
-    std::vector<int> over_by_joint(m.joint_count(), 0);
-    int over = 0;
-    for (int f = 0; f < a.frames; ++f) {
-      if (replay.limit_excess_rad[f] <= kSlackRad) continue;
-      ++over;
-      if (replay.limit_joint[f] >= 0) ++over_by_joint[replay.limit_joint[f]];
-    }
-    const int most = static_cast<int>(std::max_element(over_by_joint.begin(), over_by_joint.end()) - over_by_joint.begin());
-    Metric limits = graded("joint_limits", "", "fraction of frames with a hinge over 2° beyond its range" +
-                                                   (over ? " (most often " + m.skeleton.joints[most].name + ")" : std::string()),
-                           static_cast<double>(over) / a.frames, 0.01, 0.1);
-    mark_worst(limits, replay.limit_excess_rad, half_window);
-    a.metrics.push_back(limits);
-  }
+  a.metrics.push_back(joint_limits_metric(replay, m.skeleton, half_window));
 
   // Dynamic: what the contacts cannot explain, and what they and the joints must do.
   std::vector<double> force(a.frames), moment(a.frames), torque(a.frames);
@@ -205,76 +140,8 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
                              motion::percentile(id.friction_demand, 0.95), 0.7, 0));
   a.metrics.push_back(graded("torque_demand", "m·g·leg", "95th percentile of the largest joint torque",
                              motion::percentile(torque, 0.95), 1.0, 2.5));
-  // Balance: the zero-moment point of the needed wrench against the planted soles' polygon, with
-  // a margin for the feet's width and the filtered accelerations.
-  const double support_margin_m = kSupportMargin * leg;
-  std::vector<double> outside(a.frames, 0);
-  int supported = 0, unsupported = 0;
-  for (int f = 0; f < a.frames; ++f) {
-    if (!std::isfinite(id.zmp_outside_m[f]) || replay.other_touch[f]) continue;  // sitting or lying: the body supports too
-    ++supported;
-    outside[f] = id.zmp_outside_m[f];
-    unsupported += outside[f] > support_margin_m;
-  }
-  if (supported == 0) {
-    a.metrics.push_back(not_applicable("cop_support", "", "fraction of stance frames whose zero-moment point is outside the support polygon"));
-  } else {
-    Metric cop = graded("cop_support", "", "fraction of stance frames whose zero-moment point is more than " +
-                                               fmt_cm(support_margin_m) + " outside the planted soles' polygon",
-                        static_cast<double>(unsupported) / supported, 0.25, 0.8);
-    mark_worst(cop, outside, half_window);
-    a.metrics.push_back(cop);
-  }
-  // Flight: with every sole clear of the floor, the centre of mass must fall freely; the external
-  // force the motion needs is m·‖c̈ − g‖. Heights, not labels: labels end before a foot leaves.
-  // Runs of at least 40 ms and 3 frames, so a flicker is not a flight.
-  // Clear means every foot moving, and its lowest point (its joints, the one above it for the heel, and its end
-  // sites) above its own stance height, the 5th percentile: a planted foot rolls heel to toe.
-  const double clear_m = 0.03 + 0.02 * leg;
-  std::vector<std::vector<double>> lowest_m(a.feet, std::vector<double>(a.frames));
-  std::vector<double> planted_m(a.feet, 0);
-  for (int k = 0; k < a.feet; ++k) {
-    std::vector<int> points = foot_points(m.skeleton, spec.feet[k]);
-    if (m.skeleton.joints[spec.feet[k]].parent >= 0) points.push_back(m.skeleton.joints[spec.feet[k]].parent);
-    for (int f = 0; f < a.frames; ++f) {
-      double low = poses.position(f, points[0]).y();
-      for (int p : points) low = std::min(low, poses.position(f, p).y());
-      lowest_m[k][f] = low;
-    }
-    planted_m[k] = motion::percentile(lowest_m[k], 0.05);
-  }
-  // A foot that stands still is planted however high: capture floors drift by centimetres.
-  const double still_m_s = 0.2 * speed_scale;
-  auto airborne = [&](int f) {
-    if (replay.other_touch[f]) return false;  // lying or sitting: the body is on the floor
-    for (int k = 0; k < a.feet; ++k) {
-      if (lowest_m[k][f] < planted_m[k] + clear_m) return false;
-      const int before = std::max(0, f - 1), after = std::min(a.frames - 1, f + 1);
-      const motion::Vec3 step = poses.position(after, spec.feet[k]) - poses.position(before, spec.feet[k]);
-      if (after > before && std::hypot(step.x(), step.z()) / ((after - before) * dt) < still_m_s) return false;
-    }
-    return true;
-  };
-  std::vector<double> flight_accel, flight_series(a.frames, 0);
-  for (int f = 0; f < a.frames;) {
-    int e = f;
-    while (e < a.frames && airborne(e)) ++e;
-    if ((e - f) * dt >= kMinFlight_s && e - f >= 3) {
-      for (int g = f; g < e; ++g) {
-        flight_series[g] = id.needed_force_n[g] / id.weight_n * kG;
-        flight_accel.push_back(flight_series[g]);
-      }
-    }
-    f = std::max(e, f + 1);
-  }
-  if (flight_accel.empty()) {
-    a.metrics.push_back(not_applicable("flight_consistency", "m/s²", "median ‖c̈ − g‖ of the centre of mass in flight (no flight)"));
-  } else {
-    Metric flight = graded("flight_consistency", "m/s²", "median ‖c̈ − g‖ of the centre of mass while every foot moves, " + fmt_cm(clear_m) + " or more above its stance height",
-                           motion::percentile(flight_accel, 0.5), 2.0, 7.0);
-    mark_worst(flight, flight_series, half_window);
-    a.metrics.push_back(flight);
-  }
+  a.metrics.push_back(cop_support_metric(id, replay, leg, half_window));
+  a.metrics.push_back(flight_metric(m, poses, spec, replay, id, leg, half_window));
 
   // Simulation: with the root assist (how much help) and without (does it stay up).
   if (o.simulate) {
