@@ -24,7 +24,8 @@ const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", 
 // A time plot of one or more series with optional bands under it (one row per band series).
 std::string time_plot(const std::string& title, double seconds, const std::vector<std::vector<double>>& series,
                       const std::vector<std::string>& names, const std::string& unit,
-                      const std::vector<std::vector<uint8_t>>& bands = {}, const std::vector<std::string>& band_names = {}) {
+                      const std::vector<std::vector<uint8_t>>& bands = {}, const std::vector<std::string>& band_names = {},
+                      int bands_per_colour = 2) {
   const double w = 900, h = 170, left = 110, top = 24, bar = 8;
   Svg svg(w + left + 20, top + h + 30 + bands.size() * (bar + 3) + 10);
   svg.text(left, 16, title, 13);
@@ -55,7 +56,8 @@ std::string time_plot(const std::string& title, double seconds, const std::vecto
       }
       size_t e = i;
       while (e < n && bands[b][e]) ++e;
-      svg.rect(x(i, n), by, std::max(1.0, x(e - 1, n) - x(i, n)), bar, kColors[(b / 2) % 8], b % 2 ? 0.45 : 0.9);
+      svg.rect(x(i, n), by, std::max(1.0, x(e - 1, n) - x(i, n)), bar, kColors[(b / bands_per_colour) % 8],
+                0.9 / (1 + static_cast<double>(b % bands_per_colour)));
       i = e;
     }
   }
@@ -178,24 +180,34 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
          "</td><td>" + svg_escape(m.description) + "</td></tr>\n";
   }
   h += "</table>\n";
-  // Foot heights with kinematic (labels) and simulated (replay) contact bands: the gait diagram.
+  // Foot heights with contact bands per foot: the labels, the kinematic replay's touches and the
+  // assisted rollout's loaded soles. Together they are the gait diagram.
+  const bool rolled = !a.rollout_contact.empty();
   std::vector<std::vector<double>> heights(a.feet);
   std::vector<std::vector<uint8_t>> bands;
   std::vector<std::string> band_names;
   for (int k = 0; k < a.feet; ++k) {
-    std::vector<uint8_t> kin(a.frames), sim(a.frames);
+    std::vector<uint8_t> kin(a.frames), touch(a.frames), rollout(a.frames);
     for (int f = 0; f < a.frames; ++f) {
-      heights[k].push_back(a.sole_height_m[static_cast<size_t>(f) * a.feet + k]);
-      kin[f] = a.contact[static_cast<size_t>(f) * a.feet + k];
-      sim[f] = a.sim_contact[static_cast<size_t>(f) * a.feet + k];
+      const size_t i = static_cast<size_t>(f) * a.feet + k;
+      heights[k].push_back(a.sole_height_m[i]);
+      kin[f] = a.contact[i];
+      touch[f] = a.sim_contact[i];
+      if (rolled) rollout[f] = a.rollout_contact[i];
     }
     bands.push_back(kin);
-    bands.push_back(sim);
+    bands.push_back(touch);
     band_names.push_back(a.foot_names[k] + " labels");
     band_names.push_back("replay");
+    if (rolled) {
+      bands.push_back(rollout);
+      band_names.push_back("simulated");
+    }
   }
-  h += "<h2>Feet</h2>\n" + time_plot("sole height above the floor; contact bands: labels (dark) and kinematic replay (light)",
-                                    seconds, heights, a.foot_names, "m", bands, band_names);
+  h += "<h2>Feet</h2>\n" +
+       time_plot(std::string("sole height above the floor; contact bands: labels (dark), kinematic replay") +
+                     (rolled ? ", assisted simulation (lightest)" : " (light)"),
+                 seconds, heights, a.foot_names, "m", bands, band_names, rolled ? 3 : 2);
   h += "<h2>Dynamics</h2>\n" + time_plot("residual root force the contacts cannot provide", seconds, {a.residual_force},
                                         {"residual force"}, "m·g");
   if (!a.tracking_error_m.empty()) {
