@@ -69,7 +69,7 @@ Metric flight_metric(const motion::Motion& motion, const motion::Poses& poses, c
   std::vector<std::vector<double>> lowest_m(feet, std::vector<double>(frames));
   std::vector<double> planted_m(feet, 0);
   for (int k = 0; k < feet; ++k) {
-    std::vector<int> points = foot_points(motion.skeleton, spec.feet[k]);
+    std::vector<int> points = motion.skeleton.subtree_points(spec.feet[k]);
     if (motion.skeleton.joints[spec.feet[k]].parent >= 0) points.push_back(motion.skeleton.joints[spec.feet[k]].parent);
     for (int f = 0; f < frames; ++f) {
       double low = poses.position(f, points[0]).y();

@@ -36,15 +36,6 @@ Metric not_applicable(const std::string& id, const std::string& unit, const std:
   return m;
 }
 
-std::vector<int> foot_points(const motion::Skeleton& skeleton, int foot) {
-  std::vector<int> points = {foot};
-  for (size_t q = 0; q < points.size(); ++q) {
-    if (points[q] >= skeleton.joint_count()) continue;
-    for (int child : skeleton.children(points[q])) points.push_back(child);
-    for (int e : skeleton.end_sites_of(points[q])) points.push_back(skeleton.joint_count() + e);
-  }
-  return points;
-}
 
 std::string fmt_cm(double meters) { return std::to_string(static_cast<int>(std::lround(meters * 100))) + " cm"; }
 

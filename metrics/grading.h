@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "metrics/plausibility.h"
-#include "motion/skeleton.h"
 
 namespace puppetry::metrics {
 
@@ -20,8 +19,6 @@ Metric not_applicable(const std::string& id, const std::string& unit, const std:
 // The window of ±`half` frames around the worst (largest) frame of a per-frame series.
 void mark_worst(Metric& metric, const std::vector<double>& series, int half);
 
-// A foot joint, the joints below it and their end sites (as FK point indices).
-std::vector<int> foot_points(const motion::Skeleton& skeleton, int foot);
 std::string fmt_cm(double meters);  // "8 cm"
 
 }  // namespace puppetry::metrics

@@ -73,7 +73,7 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
   std::vector<double> stance_height, slip_speed;
   std::vector<double> slip_per_frame(a.frames, 0);
   for (int k = 0; k < a.feet; ++k) {
-    const std::vector<int> points = foot_points(m.skeleton, spec.feet[k]);
+    const std::vector<int> points = m.skeleton.subtree_points(spec.feet[k]);
     for (int f = 1; f + 1 < a.frames; ++f) {
       const size_t i = static_cast<size_t>(f) * a.feet + k;
       if (labels.in_contact(k, f) && labels.in_contact(k, f - 1) && labels.in_contact(k, f + 1)) {

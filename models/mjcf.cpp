@@ -26,16 +26,6 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr double kFloorClearance_m = 0.002;  // geoms other than soles start this far above the floor
 
-std::vector<int> subtree(const motion::Skeleton& s, int joint) {
-  std::vector<int> out = {joint};
-  for (size_t k = 0; k < out.size(); ++k) {
-    if (out[k] >= s.joint_count()) continue;
-    for (int child : s.children(out[k])) out.push_back(child);
-    for (int e : s.end_sites_of(out[k])) out.push_back(s.joint_count() + e);
-  }
-  return out;
-}
-
 int owner_of(const motion::Skeleton& s, int point) {
   return point < s.joint_count() ? point : s.end_sites[point - s.joint_count()].parent;
 }
@@ -89,7 +79,7 @@ std::vector<Geom> build_geometry(const BodySpec& spec, std::vector<int>* sole_ow
   for (size_t i = 0; i < spec.feet.size(); ++i) {
     const int foot = spec.feet[i];
     int low = foot;
-    for (int p : subtree(s, foot)) low = rest[p].y() < rest[low].y() ? p : low;
+    for (int p : s.subtree_points(foot)) low = rest[p].y() < rest[low].y() ? p : low;
     const double r = std::max(0.005, spec.radius_m[owner_of(s, low)]);
     const Vec3 toe = rest[low];
     if (spec.flat_feet[i] && Vec3(toe.x() - rest[foot].x(), 0, toe.z() - rest[foot].z()).norm() > 0.01) {
@@ -200,7 +190,7 @@ BodySpec body_spec(const motion::Skeleton& s, const motion::Roles& roles, double
   for (const motion::Effector& e : roles.effectors) {
     const Part p = e.role == motion::Role::Head ? kHead : e.role == motion::Role::Tail ? kTail : kLimb;
     for (int j : s.limb_chain(e.joint)) part[j] = p;
-    for (int j : subtree(s, e.joint)) {
+    for (int j : s.subtree_points(e.joint)) {
       if (j < s.joint_count()) part[j] = p;
     }
   }

@@ -93,6 +93,16 @@ std::vector<int> Skeleton::end_sites_of(int joint) const {
   return out;
 }
 
+std::vector<int> Skeleton::subtree_points(int joint) const {
+  std::vector<int> out = {joint};
+  for (size_t k = 0; k < out.size(); ++k) {
+    if (out[k] >= joint_count()) continue;
+    for (int child : children(out[k])) out.push_back(child);
+    for (int e : end_sites_of(out[k])) out.push_back(joint_count() + e);
+  }
+  return out;
+}
+
 int Skeleton::end_site_of(int joint) const {
   for (size_t e = 0; e < end_sites.size(); ++e)
     if (end_sites[e].parent == joint) return static_cast<int>(e);

@@ -46,6 +46,9 @@ struct Skeleton {
   int end_site_of(int joint) const;
   // Indices into end_sites of all end sites of `joint`.
   std::vector<int> end_sites_of(int joint) const;
+  // `joint`, every joint below it and their end sites, as point indices (joints, then
+  // joint_count() + end site, the order of rest_positions() and of FK poses); parents first.
+  std::vector<int> subtree_points(int joint) const;
   double bone_length(int joint) const { return joints[joint].offset.norm(); }
   int total_channels() const;
   // World positions of all joints then all end sites with every rotation at identity.

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../reference_fk.h"
 #include "../test_data.h"
 #include "motion/bvh.h"
@@ -21,6 +23,29 @@ TEST(Fk, AgreesWithIndependentMatrixFkOnEverySharedFile) {
       for (int i = 0; i < poses.points(); ++i) worst = std::max(worst, (poses.position(f, i) - ref.frames[f][i]).norm());
     EXPECT_LT(worst, 1e-6) << path;  // file units: 1e-8 m for cm, 5.6e-8 m for CMU units
   }
+}
+
+TEST(Skeleton, SubtreePointsAreAJointWithEverythingBelowIt) {
+  const Motion walk = puppetry::test::human_walk(1);
+  const Skeleton& s = walk.skeleton;
+  const int leg = s.find("LeftUpLeg");
+  ASSERT_GE(leg, 0);
+  const std::vector<int> p = s.subtree_points(leg);
+  EXPECT_EQ(p.front(), leg);
+  auto has = [&](int point) { return std::find(p.begin(), p.end(), point) != p.end(); };
+  EXPECT_TRUE(has(s.find("LeftFoot")));
+  EXPECT_FALSE(has(s.find("RightFoot")));
+  EXPECT_FALSE(has(0));
+  int end_sites = 0;
+  for (int q : p) {
+    if (q >= s.joint_count()) {
+      ++end_sites;
+      EXPECT_TRUE(has(s.end_sites[q - s.joint_count()].parent));
+    } else if (q != leg) {
+      EXPECT_TRUE(has(s.joints[q].parent));  // everything hangs from something in the set
+    }
+  }
+  EXPECT_GE(end_sites, 1);  // the toe's end site
 }
 
 TEST(Fk, RootRelativeRemovesOnlyTheRootTranslation) {
