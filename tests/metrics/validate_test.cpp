@@ -54,7 +54,9 @@ TEST(Plausibility, ACleanGaitPassesTheKinematicAndDynamicChecks) {
   EXPECT_NE(a.verdict, metrics::Verdict::Fail);
   EXPECT_NEAR(a.find("froude")->value, 0.15, 0.03);  // the walk's default Froude number
   ASSERT_NE(a.find("contact_f1"), nullptr);
-  EXPECT_GT(a.find("contact_f1")->value, 0.5);  // the assisted rollout mostly steps where the labels do
+  EXPECT_GT(a.find("contact_f1")->value, 0.8);  // the assisted rollout steps where the labels do
+  const std::string html = metrics::report_html(a, {"dog walk", "dog", ""}, s.motion, s.creature.roles());
+  EXPECT_NE(html.find("simulated"), std::string::npos);  // the rollout's contact bands
 }
 
 TEST(Plausibility, SlidingFeetAreFootSlip) {
@@ -178,6 +180,10 @@ TEST(Plausibility, ReportsCarryEveryMetricAndTheSourceValues) {
   const std::string html = metrics::report_html(a, {"dog walk", "dog", "human walk"}, s.motion, s.creature.roles());
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("residual_force"), std::string::npos);
+  // The phase clocks of clip and source, each naming its nearest gait.
+  EXPECT_NE(html.find("nearest: lateral-sequence walk"), std::string::npos);
+  EXPECT_NE(html.find("nearest: walk or run"), std::string::npos);
+  EXPECT_EQ(html.find("simulated"), std::string::npos);  // no rollouts were run, so no simulated contact bands
 }
 
 TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
