@@ -48,6 +48,8 @@ Creature Creature::build(const models::BodySpec& spec, const models::MjcfOptions
     c.sole_geom.push_back(mj_name2id(m, mjOBJ_GEOM, (site + "_geom").c_str()));
   }
   c.floor_geom = mj_name2id(m, mjOBJ_GEOM, "floor");
+  c.foot_of_geom.assign(m->ngeom, -1);
+  for (size_t k = 0; k < c.sole_geom.size(); ++k) c.foot_of_geom[c.sole_geom[k]] = static_cast<int>(k);
   return c;
 }
 

@@ -40,6 +40,11 @@ struct Creature {
   std::vector<int> sole_site;       // per foot of the spec → MuJoCo site id
   std::vector<int> sole_geom;       // per foot of the spec → MuJoCo geom id
   int floor_geom = -1;
+  std::vector<int> foot_of_geom;    // MuJoCo geom id → the foot whose sole it is, or -1
+  // The geom a contact presses against the floor, or -1 when the floor is not in it.
+  int on_floor(const mjContact& contact) const {
+    return contact.geom1 == floor_geom ? contact.geom2 : contact.geom2 == floor_geom ? contact.geom1 : -1;
+  }
   // Builds and loads the model; checks that the model's layout matches the spec.
   static Creature build(const models::BodySpec& spec, const models::MjcfOptions& options = {});
 };

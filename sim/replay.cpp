@@ -46,10 +46,10 @@ ReplayTrace kinematic_replay(const Creature& c, const motion::Motion& motion) {
     }
     for (int i = 0; i < d->ncon; ++i) {
       const mjContact& con = d->contact[i];
-      if (con.geom1 != c.floor_geom && con.geom2 != c.floor_geom) continue;
-      const int geom = con.geom1 == c.floor_geom ? con.geom2 : con.geom1;
-      const auto sole = std::find(c.sole_geom.begin(), c.sole_geom.end(), geom);
-      if (sole != c.sole_geom.end()) t.sole_touch[static_cast<size_t>(f) * t.feet + (sole - c.sole_geom.begin())] = 1;
+      const int geom = c.on_floor(con);
+      if (geom < 0) continue;
+      const int foot = c.foot_of_geom[geom];
+      if (foot >= 0) t.sole_touch[static_cast<size_t>(f) * t.feet + foot] = 1;
       else t.other_touch[f] = 1;
       if (-con.dist > t.penetration_m[f]) {
         t.penetration_m[f] = -con.dist;

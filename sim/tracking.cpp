@@ -59,15 +59,15 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   const int root = c.body_of_joint[0];
   // The body's rotational inertia about its root in the first pose (point masses plus their own
   // inertia), so the root's springs turn a long dog as firmly as a compact human.
+  auto own_inertia = [&](int b) { return (m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2]) / 3; };
   double inertia = 0;
   for (int b = 1; b < m->nbody; ++b) {
     mjtNum arm[3];
     mju_sub3(arm, d->xipos + 3 * b, d->xpos + 3 * root);
-    inertia += m->body_mass[b] * mju_dot3(arm, arm) + (m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2]) / 3;
+    inertia += m->body_mass[b] * mju_dot3(arm, arm) + own_inertia(b);
   }
   inertia = std::max(inertia, 1e-6);
-  std::vector<bool> is_sole(m->ngeom, false), of_foot(m->ngeom, false);
-  for (int g : c.sole_geom) is_sole[g] = true;
+  std::vector<bool> of_foot(m->ngeom, false);
   // A foot's own parts (toes, the paw's capsule) may touch the floor; anything above it may not.
   for (int g = 0; g < m->ngeom; ++g) {
     for (int sole : c.sole_geom) {
@@ -77,10 +77,20 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   // The actuators' gain and damping, so a target velocity can ride on the position target.
   std::vector<double> lead(nu, 0);
   for (int i = 0; i < nu; ++i) lead[i] = m->actuator_gainprm[i * mjNGAIN] > 0 ? -m->actuator_biasprm[i * mjNBIAS + 2] / m->actuator_gainprm[i * mjNGAIN] : 0;
+  // The accelerations (linear, world; angular, world) of a critically damped spring at `omega`
+  // (rad/s) pulling the root of `x` onto the root of the reference `r`.
+  auto root_pull = [&](const mjData* r, const mjData* x, double omega, mjtNum lin[3], mjtNum ang[3]) {
+    mjtNum err[3], w_world[3], w_ref[3];
+    for (int i = 0; i < 3; ++i) lin[i] = omega * omega * (r->qpos[i] - x->qpos[i]) + 2 * omega * (r->qvel[i] - x->qvel[i]);
+    orientation_error(r->qpos + 3, x->qpos + 3, err);
+    // Free-joint angular velocity is in the body frame.
+    mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
+    mju_rotVecMat(w_ref, r->qvel + 3, x->xmat + 9 * root);
+    for (int i = 0; i < 3; ++i) ang[i] = omega * omega * err[i] + 2 * omega * (w_ref[i] - w_world[i]);
+  };
   // Virtual model control: the wrench that would pull the root onto its reference, pushed into
   // the floor by the soles that touch it, as hinge torques −Jᵀ·F (added to the feed-forward).
-  const double wb = 2 * M_PI * o.balance_hz, kp_b = mass * wb * wb, kv_b = 2 * mass * wb;
-  const double kp_bm = inertia * wb * wb, kv_bm = 2 * inertia * wb;
+  const double wb = 2 * M_PI * o.balance_hz;
   std::vector<mjtNum> jacp(3 * nv), jacr(3 * nv);
   // How far a sole reaches from its centre: half a flat sole's length (a paw's point carries no moment).
   std::vector<double> sole_reach_m(m->ngeom, 0);
@@ -89,17 +99,14 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   auto balance_with_legs = [&](const mjData* r, mjData* x) {
     touching.clear();
     for (int i = 0; i < x->ncon; ++i) {
-      const mjContact& con = x->contact[i];
-      const int other = con.geom1 == c.floor_geom ? con.geom2 : con.geom2 == c.floor_geom ? con.geom1 : -1;
-      if (other >= 0 && is_sole[other] && std::find(touching.begin(), touching.end(), other) == touching.end()) touching.push_back(other);
+      const int g = c.on_floor(x->contact[i]);
+      if (g >= 0 && c.foot_of_geom[g] >= 0 && std::find(touching.begin(), touching.end(), g) == touching.end()) touching.push_back(g);
     }
     if (touching.empty()) return;
-    mjtNum force[3], moment[3], err[3], w_world[3], w_ref[3];
-    for (int i = 0; i < 3; ++i) force[i] = kp_b * (r->qpos[i] - x->qpos[i]) + kv_b * (r->qvel[i] - x->qvel[i]);
-    orientation_error(r->qpos + 3, x->qpos + 3, err);
-    mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
-    mju_rotVecMat(w_ref, r->qvel + 3, x->xmat + 9 * root);
-    for (int i = 0; i < 3; ++i) moment[i] = kp_bm * err[i] + kv_bm * (w_ref[i] - w_world[i]);
+    mjtNum force[3], moment[3];
+    root_pull(r, x, wb, force, moment);
+    mju_scl3(force, force, mass);
+    mju_scl3(moment, moment, inertia);
     // The soles' forces F_k (and, for flat soles, moments M_k: an ankle's torque, a shift of the
     // centre of pressure along the foot) with ΣF_k = force and Σ(p_k − root) × F_k + M_k = moment,
     // least norm with a moment costing as much as the force that makes it at the sole's end.
@@ -135,13 +142,8 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   // stay stable (it is light), and then could not turn a long body.
   mjtNum assist_force[3], assist_moment[3];
   auto assist_whole_body = [&](const mjData* r, mjData* x) {
-    mjtNum acc[3], err[3], alpha[3], w_world[3], w_ref[3];
-    for (int i = 0; i < 3; ++i) acc[i] = w * w * (r->qpos[i] - x->qpos[i]) + 2 * w * (r->qvel[i] - x->qvel[i]);
-    orientation_error(r->qpos + 3, x->qpos + 3, err);
-    // Free-joint angular velocity is in the body frame.
-    mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
-    mju_rotVecMat(w_ref, r->qvel + 3, x->xmat + 9 * root);
-    for (int i = 0; i < 3; ++i) alpha[i] = w * w * err[i] + 2 * w * (w_ref[i] - w_world[i]);
+    mjtNum acc[3], alpha[3];
+    root_pull(r, x, w, acc, alpha);
     mju_zero3(assist_force);
     mju_zero3(assist_moment);
     const mjtNum* origin = x->xpos + 3 * root;
@@ -150,8 +152,7 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
       mju_sub3(arm, x->xipos + 3 * b, origin);
       mju_cross(spin, alpha, arm);
       for (int i = 0; i < 3; ++i) f[i] = m->body_mass[b] * (acc[i] + spin[i]);
-      const double own = (m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2]) / 3;
-      mju_scl3(tq, alpha, own);
+      mju_scl3(tq, alpha, own_inertia(b));
       mju_copy3(x->xfrc_applied + 6 * b, f);
       mju_copy3(x->xfrc_applied + 6 * b + 3, tq);
       mju_addTo3(assist_force, f);
@@ -202,13 +203,11 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
     }
     t.tracking_error_m[g] = err;
     for (int i = 0; i < d->ncon; ++i) {
-      const mjContact& con = d->contact[i];
-      const int other = con.geom1 == c.floor_geom ? con.geom2 : con.geom2 == c.floor_geom ? con.geom1 : -1;
-      const auto sole = std::find(c.sole_geom.begin(), c.sole_geom.end(), other);
-      if (sole == c.sole_geom.end()) continue;
+      const int geom = c.on_floor(d->contact[i]);
+      if (geom < 0 || c.foot_of_geom[geom] < 0) continue;
       mjtNum wrench[6];
       mj_contactForce(m, d.get(), i, wrench);
-      if (wrench[0] > 0.02 * t.weight_n) t.sole_contact[static_cast<size_t>(g) * t.feet + (sole - c.sole_geom.begin())] = 1;
+      if (wrench[0] > 0.02 * t.weight_n) t.sole_contact[static_cast<size_t>(g) * t.feet + c.foot_of_geom[geom]] = 1;
     }
     mjtNum diff[3], tilt[3];
     mju_sub3(diff, d->xpos + 3 * root, ref->xpos + 3 * root);
@@ -222,7 +221,7 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
     else if (t.tilt_rad[g] > o.max_tilt_rad) t.failure = "root tipped over";
     for (int i = 0; i < d->ncon && t.failure.empty(); ++i) {
       const mjContact& con = d->contact[i];
-      const int other = con.geom1 == c.floor_geom ? con.geom2 : con.geom2 == c.floor_geom ? con.geom1 : -1;
+      const int other = c.on_floor(con);
       if (other >= 0 && !of_foot[other] && con.dist < -0.005 && !kinematic.other_touch[g]) {
         const int j = std::find(c.body_of_joint.begin(), c.body_of_joint.end(), m->geom_bodyid[other]) - c.body_of_joint.begin();
         t.failure = "body on the floor (" + (j < static_cast<int>(c.body_of_joint.size()) ? c.mjcf.bodies[j] : "?") + ")";
