@@ -10,6 +10,7 @@
 
 #include "../reference_fk.h"
 #include "../test_data.h"
+#include "motion/file_io.h"
 
 namespace fs = std::filesystem;
 
@@ -168,12 +169,10 @@ TEST(CliGait, WritesClipStripAndSummary) {
   ASSERT_EQ(info.status, 0) << info.err;
   EXPECT_EQ(json_number(info.out, "joints"), 21);
   EXPECT_EQ(json_number(info.out, "frames"), 180);
-  std::ifstream s(svg);
-  const std::string text((std::istreambuf_iterator<char>(s)), std::istreambuf_iterator<char>());
+  const std::string text = puppetry::motion::read_file(svg);
   EXPECT_EQ(text.rfind("<svg", 0), 0u);
   EXPECT_NE(text.find("<polyline"), std::string::npos);
-  std::ifstream j(json);
-  const std::string summary((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+  const std::string summary = puppetry::motion::read_file(json);
   EXPECT_NEAR(json_number(summary, "froude"), 0.4, 1e-9);
   EXPECT_NEAR(json_number(summary, "phase"), 0.25, 1e-9);
   for (const std::string& f : {bvh, svg, json}) fs::remove(f);
@@ -234,8 +233,7 @@ TEST(CliModel, WritesTheMujocoModelOfACreatureOrAClip) {
   const Result dog = run("model --creature dog -o " + xml);
   ASSERT_EQ(dog.status, 0) << dog.err;
   EXPECT_NE(dog.out.find("21 bodies, 60 hinges, 4 feet, 25.00 kg"), std::string::npos) << dog.out;
-  std::ifstream f(xml);
-  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string text = puppetry::motion::read_file(xml);
   EXPECT_NE(text.find("<freejoint name=\"root\"/>"), std::string::npos);
   EXPECT_NE(text.find("biastype=\"affine\""), std::string::npos);
   const Result clip = run("model builtin:human-walk -o " + xml);
@@ -257,8 +255,7 @@ TEST(CliValidate, ABatchListsEveryClipAndNamesTheUnreadable) {
   std::ofstream(in + "/broken.bvh") << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n";
   const Result r = run("validate --batch " + in + " --no-sim -o " + out);
   EXPECT_EQ(r.status, 1) << r.err;  // one clip could not be read
-  std::ifstream f(out + "/index.html");
-  const std::string html((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string html = puppetry::motion::read_file(out + "/index.html");
   EXPECT_NE(html.find("3 clips"), std::string::npos) << html;
   EXPECT_NE(html.find("could not be read"), std::string::npos);
   EXPECT_NE(html.find("href=\"trot/report.html\""), std::string::npos);
@@ -276,8 +273,7 @@ TEST(CliValidate, WritesReportsAndRefusesBadInput) {
   const Result r = run("validate builtin:dog-walk --creature dog --no-sim -o " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("pass"), std::string::npos) << r.out;
-  std::ifstream j(dir + "/report.json");
-  const std::string json((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+  const std::string json = puppetry::motion::read_file(dir + "/report.json");
   EXPECT_NE(json.find("\"residual_force\""), std::string::npos);
   EXPECT_NE(json.find("\"verdict\""), std::string::npos);
   EXPECT_TRUE(fs::exists(dir + "/report.html"));
