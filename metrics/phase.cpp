@@ -250,14 +250,18 @@ std::vector<GaitPattern> canonical_patterns(const std::vector<FootPlace>& places
   return out;
 }
 
+double best_shift_cycles(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> d(std::min(a.size(), b.size()));
+  for (size_t k = 0; k < d.size(); ++k) d[k] = a[k] - b[k];
+  return circular_mean_cycles(d);
+}
+
 double phase_distance_cycles(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.empty() || a.size() != b.size()) return 0;
-  std::vector<double> d(a.size());
-  for (size_t k = 0; k < a.size(); ++k) d[k] = a[k] - b[k];
-  const double shift = circular_mean_cycles(d);
+  const double shift = best_shift_cycles(a, b);
   double sum = 0;
-  for (double v : d) sum += wrap_half(v - shift) * wrap_half(v - shift);
-  return std::sqrt(sum / d.size());
+  for (size_t k = 0; k < a.size(); ++k) sum += wrap_half(a[k] - b[k] - shift) * wrap_half(a[k] - b[k] - shift);
+  return std::sqrt(sum / a.size());
 }
 
 std::optional<double> contact_correlation(const std::vector<uint8_t>& tc, const std::vector<FootPlace>& tp, double tdt, double thz,

@@ -54,7 +54,9 @@ struct GaitPattern {
 // unless every foot has a side and both sides have as many.
 std::vector<GaitPattern> canonical_patterns(const std::vector<FootPlace>& places);
 
-// RMS circular distance between two phase vectors after the best common shift, in cycles.
+// The common shift (cycles) that best lines `b` up with `a`: the circular mean of a − b.
+double best_shift_cycles(const std::vector<double>& a, const std::vector<double>& b);
+// RMS circular distance between two phase vectors after that shift, in cycles.
 double phase_distance_cycles(const std::vector<double>& a, const std::vector<double>& b);
 
 // Max over lags of the mean normalised cross-correlation between the target's and the source's

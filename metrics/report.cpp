@@ -87,12 +87,7 @@ std::string phase_clock(const std::string& title, const GaitPhase& phase, const 
   };
   for (const GaitPattern& p : canonical_patterns(places)) {
     if (p.name != phase.nearest_gait) continue;
-    double s = 0, c = 0;
-    for (size_t k = 0; k < p.touchdown_cycles.size(); ++k) {
-      s += std::sin(2 * M_PI * (phase.relative_cycles[k] - p.touchdown_cycles[k]));
-      c += std::cos(2 * M_PI * (phase.relative_cycles[k] - p.touchdown_cycles[k]));
-    }
-    const double shift = std::atan2(s, c) / (2 * M_PI);
+    const double shift = best_shift_cycles(phase.relative_cycles, p.touchdown_cycles);
     for (size_t k = 0; k < p.touchdown_cycles.size(); ++k) {
       const auto [x, y] = at(p.touchdown_cycles[k] + shift, r);
       svg.ring(x, y, 9, kColors[k % 8], 1.5);
