@@ -28,9 +28,7 @@ struct RootWrenchResidual {
   }
 };
 
-struct SoleEnd {
-  double x, y, z;  // the lowest point of the sole at this end
-};
+}  // namespace
 
 std::vector<SoleEnd> sole_ends(const Creature& c, const mjModel* m, const mjData* d, int foot) {
   const int geom = c.sole_geom[foot];
@@ -44,20 +42,12 @@ std::vector<SoleEnd> sole_ends(const Creature& c, const mjModel* m, const mjData
   return ends;
 }
 
-}  // namespace
-
-std::vector<double> sole_end_heights_m(const Creature& c, const mjModel* m, const mjData* d, int foot) {
-  std::vector<double> z;
-  for (const SoleEnd& e : sole_ends(c, m, d, foot)) z.push_back(e.z);
-  return z;
-}
-
 std::vector<FloorContact> sole_floor_contacts(const Creature& c, const mjModel* m, const mjData* d, int foot) {
   std::vector<FloorContact> out;
   std::vector<mjtNum> qfrc(m->nv);
   for (const SoleEnd& e : sole_ends(c, m, d, foot)) {
-    FloorContact fc{foot, e.x, e.y, Eigen::MatrixXd(m->nv, 3)};
-    mjtNum point[3] = {e.x, e.y, 0};
+    FloorContact fc{foot, e.x_m, e.y_m, Eigen::MatrixXd(m->nv, 3)};
+    mjtNum point[3] = {e.x_m, e.y_m, 0};
     for (int a = 0; a < 3; ++a) {
       mjtNum force[3] = {0, 0, 0}, torque[3] = {0, 0, 0};
       force[a] = 1;

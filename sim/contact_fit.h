@@ -16,11 +16,14 @@ struct FloorContact {
   Eigen::MatrixXd map;  // nv × 3: generalised force per unit world force (x, y, z)
 };
 
-// Floor points under foot `k`'s sole with `d`'s kinematics: its two ends for a flat sole (heel
+// The lowest points of foot `k`'s sole with `d`'s kinematics: its two ends for a flat sole (heel
 // and toe, so a foot can carry a moment), its centre for a paw.
+struct SoleEnd {
+  double x_m = 0, y_m = 0, height_m = 0;
+};
+std::vector<SoleEnd> sole_ends(const Creature& creature, const mjModel* m, const mjData* d, int foot);
+// The floor points under those ends, with their maps into the dofs.
 std::vector<FloorContact> sole_floor_contacts(const Creature& creature, const mjModel* m, const mjData* d, int foot);
-// Height above the floor of the lowest point of each such end.
-std::vector<double> sole_end_heights_m(const Creature& creature, const mjModel* m, const mjData* d, int foot);
 
 struct ContactFitOptions {
   double friction = 0.9;

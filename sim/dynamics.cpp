@@ -100,6 +100,10 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
   std::vector<std::vector<FloorPoint>> supports(t.frames);
   t.hinges = m->nv - 6;
   t.hinge_torque_nm.assign(static_cast<size_t>(t.frames) * t.hinges, 0);
+  ContactFitOptions fo;
+  fo.friction = o.friction;
+  fo.force_scale_n = t.weight_n;
+  fo.moment_scale_nm = t.weight_n * t.leg_length_m;
   for (int f = 0; f < t.frames; ++f) {
     std::copy_n(&s.qpos[static_cast<size_t>(f) * s.nq], s.nq, d->qpos);
     std::copy_n(&s.qvel[static_cast<size_t>(f) * s.nv], s.nv, d->qvel);
@@ -112,20 +116,15 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
     std::vector<FloorPoint> support;
     std::vector<FloorContact> contacts;
     for (int k = 0; k < t.feet; ++k) {
-      const std::vector<FloorContact> under = sole_floor_contacts(c, m.get(), d.get(), k);
-      const std::vector<double> heights = sole_end_heights_m(c, m.get(), d.get(), k);
-      for (size_t e = 0; e < under.size(); ++e) {
-        if (heights[e] < o.support_height_m) support.push_back({under[e].x_m, under[e].y_m});
+      for (const SoleEnd& e : sole_ends(c, m.get(), d.get(), k)) {
+        if (e.height_m < o.support_height_m) support.push_back({e.x_m, e.y_m});
       }
-      if (labels.in_contact(k, f)) contacts.insert(contacts.end(), under.begin(), under.end());
+      if (!labels.in_contact(k, f)) continue;
+      for (FloorContact& fc : sole_floor_contacts(c, m.get(), d.get(), k)) contacts.push_back(std::move(fc));
     }
     wrenches[f] = world_wrench(d.get(), root, needed);
     t.needed_force_n[f] = needed.head<3>().norm();
     supports[f] = support;
-    ContactFitOptions fo;
-    fo.friction = o.friction;
-    fo.force_scale_n = t.weight_n;
-    fo.moment_scale_nm = t.weight_n * t.leg_length_m;
     const ContactFit fit = fit_contact_forces(contacts, Eigen::Map<const Eigen::VectorXd>(d->qfrc_inverse, m->nv), fo);
     for (size_t ci = 0; ci < contacts.size(); ++ci) {
       t.contact_force_n[static_cast<size_t>(f) * t.feet + contacts[ci].foot] += fit.forces[ci].norm();
