@@ -46,7 +46,7 @@ Runner add_model_command(CLI::App& app) {
       spec = models::body_spec(c);
       clip = motion::rest_motion(c.skeleton, 1, 1.0 / 60);
     } else {
-      clip = motion::normalise(load_input(o->input), o->frame.normalise_options());
+      clip = load_canonical(o->input, o->frame);
       motion::RoleOverrides overrides;
       if (!o->roles_file.empty()) overrides = motion::RoleOverrides::read(o->roles_file);
       spec = models::body_spec(clip.skeleton, motion::detect_roles(clip, o->roles_file.empty() ? nullptr : &overrides),

@@ -27,7 +27,7 @@ Runner add_strip_command(CLI::App& app) {
     if (o->output.size() < 4 || o->output.substr(o->output.size() - 4) != ".svg") {
       throw motion::Error("-o " + o->output + ": the output must end in .svg");
     }
-    const motion::Motion m = motion::normalise(load_input(o->input), o->frame.normalise_options());
+    const motion::Motion m = load_canonical(o->input, o->frame);
     motion::RoleOverrides overrides;
     if (!o->roles_file.empty()) overrides = motion::RoleOverrides::read(o->roles_file);
     const motion::Roles roles = motion::detect_roles(m, o->roles_file.empty() ? nullptr : &overrides);

@@ -42,9 +42,7 @@ struct Subject {
 // its frame with the most feet down (BVH rest poses are often not standing poses).
 Subject subject_of(const std::string& input, const std::string& given_creature, const FrameOptions& frame) {
   Subject s;
-  // Built-in gaits are canonical already; guessing a unit for a 2 kg hexapod would rescale it.
-  const bool builtin = !builtin_creature(input).empty();
-  motion::Motion m = builtin ? load_input(input) : motion::normalise(load_input(input), frame.normalise_options());
+  motion::Motion m = load_canonical(input, frame);
   const std::string creature = given_creature.empty() ? builtin_creature(input) : given_creature;
   if (!creature.empty()) {
     const models::Creature c = models::load_creature(creature);

@@ -41,4 +41,9 @@ struct FrameOptions {
   motion::NormaliseOptions normalise_options() const;  // throws motion::Error on bad values
 };
 
+// An input in the canonical frame: a file normalised (unit and up from `frame`, else detected); a
+// built-in gait as it is, since it is canonical already and detection can misjudge it (the
+// hexapod's knees stand above its body, which reads as upside down).
+motion::Motion load_canonical(const std::string& spec, const FrameOptions& frame);
+
 }  // namespace puppetry::app

@@ -1,5 +1,6 @@
 #include "motion/bvh.h"
 #include "motion/error.h"
+#include "motion/normalise.h"
 #include "models/creature.h"
 #include "models/gait.h"
 #include "commands.h"
@@ -32,6 +33,11 @@ motion::Motion load_input(const std::string& spec) {
     }
   }
   return motion::read_bvh(spec);
+}
+
+motion::Motion load_canonical(const std::string& spec, const FrameOptions& frame) {
+  motion::Motion m = load_input(spec);
+  return builtin_creature(spec).empty() ? motion::normalise(m, frame.normalise_options()) : m;
 }
 
 std::string builtin_help() {

@@ -239,6 +239,10 @@ TEST(CliModel, WritesTheMujocoModelOfACreatureOrAClip) {
   const Result clip = run("model builtin:human-walk -o " + xml);
   ASSERT_EQ(clip.status, 0) << clip.err;
   EXPECT_NE(clip.out.find("2 feet"), std::string::npos) << clip.out;
+  // A built-in gait is taken as it is: the hexapod, knees above its body, stays the right way up.
+  ASSERT_EQ(run("model builtin:hexapod-tripod -o " + xml).status, 0);
+  const std::string hexapod = puppetry::motion::read_file(xml);
+  EXPECT_NE(hexapod.find("<body name=\"Thorax\" pos=\"0 0 0.1\""), std::string::npos) << hexapod.substr(0, 600);
   EXPECT_EQ(run("model -o " + xml).status, 2);
   EXPECT_EQ(run("model --creature dog -o " + tmp("dog.mjcf")).status, 2);
   EXPECT_EQ(run("model --creature dog --timestep 0 -o " + xml).status, 2);
