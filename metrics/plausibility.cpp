@@ -27,6 +27,24 @@ namespace {
 
 constexpr double kG = 9.81;
 
+FallContext fall_context(const sim::TrackingTrace& alone, const motion::ContactLabels& labels,
+                         const sim::InverseDynamicsTrace& id, double dt) {
+  FallContext c;
+  if (alone.failure.empty()) return c;
+  c.end = std::clamp(alone.survived_frames, 0, std::max(0, alone.frames - 1));
+  c.begin = std::max(0, c.end - static_cast<int>(std::lround(0.5 / dt)));
+  c.time_s = c.end * dt;
+  c.fewest_feet_down = static_cast<int>(labels.feet.size());
+  for (int f = c.begin; f <= c.end; ++f) {
+    int down = 0;
+    for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
+    c.fewest_feet_down = std::min(c.fewest_feet_down, down);
+    c.most_residual_force = std::max(c.most_residual_force, id.residual_force_n[f] / id.weight_n);
+    if (std::isfinite(id.zmp_outside_m[f])) c.most_zmp_outside_m = std::max(c.most_zmp_outside_m, id.zmp_outside_m[f]);
+  }
+  return c;
+}
+
 }  // namespace
 
 ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec, const motion::Roles& roles,
@@ -152,12 +170,14 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
     a.tracking_error_m = helped.tracking_error_m;
     a.survived_frames = {helped.survived_frames, alone.survived_frames};
     a.failure = alone.failure;
+    a.fall = fall_context(alone, labels, id, dt);
     std::vector<double> assist(a.frames);
     for (int f = 0; f < a.frames; ++f) assist[f] = helped.assist_force_n[f] / helped.weight_n;
     // Survival warns but never fails: joint-space PD with leg balance does not yet keep walks up.
     a.metrics.push_back(graded("survival", "", "fraction of the clip the creature tracks without help before it falls",
                                static_cast<double>(alone.survived_frames) / std::max(1, alone.frames), 0, 0));
     a.metrics.back().verdict = alone.survived_frames >= alone.frames - 1 ? Verdict::Pass : Verdict::Warn;
+    a.metrics.back().worst_begin = a.fall.begin, a.metrics.back().worst_end = a.fall.end;
     // Tracking error and assist effort warn only, for the same reason: the assisted controller's
     // own shortcomings are part of them.
     a.metrics.push_back(graded("tracking_error", "m", "median distance of the bodies from the motion, assisted",

@@ -27,6 +27,16 @@ struct Metric {
   int worst_begin = -1, worst_end = -1;  // frames of the worst window (for failing and warning metrics)
 };
 
+// What the clip asks for in the half second before the unassisted rollout fell: the numbers that
+// say whether the fall is the motion's (few feet down, outside help needed) or the controller's.
+struct FallContext {
+  double time_s = -1;                  // when the rollout ended; -1: it kept up to the end
+  int begin = -1, end = -1;            // frames of that half second, end = the fall
+  int fewest_feet_down = 0;            // fewest labelled feet on the floor in it
+  double most_residual_force = 0;      // × m·g: largest root force the contacts cannot give there
+  double most_zmp_outside_m = 0;       // farthest the clip's zero-moment point lies off its support there
+};
+
 struct ClipAnalysis {
   std::vector<Metric> metrics;
   Verdict verdict = Verdict::Pass;
@@ -46,6 +56,7 @@ struct ClipAnalysis {
   std::vector<double> tracking_error_m;    // per frame, assisted rollout
   std::vector<int> survived_frames;        // {assisted, unassisted}
   std::string failure;                     // why the unassisted rollout ended
+  FallContext fall;
   const Metric* find(const std::string& id) const;
 };
 

@@ -57,6 +57,31 @@ TEST(Plausibility, ACleanGaitPassesTheKinematicAndDynamicChecks) {
   EXPECT_GT(a.find("contact_f1")->value, 0.8);  // the assisted rollout steps where the labels do
   const std::string html = metrics::report_html(a, {"dog walk", "dog", ""}, s.motion, s.creature.roles());
   EXPECT_NE(html.find("simulated"), std::string::npos);  // the rollout's contact bands
+  // The unassisted rollout does not yet keep this walk up; the report says when it fell and what
+  // the clip asked for in the half second before, recomputed here from the labels.
+  ASSERT_LT(a.survived_frames[1], a.frames - 1);
+  EXPECT_NEAR(a.fall.time_s, a.survived_frames[1] * a.frame_time_s, 1e-9);
+  EXPECT_EQ(a.fall.end, a.survived_frames[1]);
+  EXPECT_EQ(a.fall.end - a.fall.begin, 30);  // half a second at 60 fps
+  int fewest = a.feet;
+  for (int f = a.fall.begin; f <= a.fall.end; ++f) {
+    int down = 0;
+    for (int k = 0; k < a.feet; ++k) down += a.contact[static_cast<size_t>(f) * a.feet + k];
+    fewest = std::min(fewest, down);
+  }
+  EXPECT_EQ(a.fall.fewest_feet_down, fewest);
+  EXPECT_LE(fewest, 3);  // a walk lifts a foot at a time at least
+  EXPECT_GE(a.fall.most_residual_force, 0);
+  EXPECT_LT(a.fall.most_residual_force, 0.35);  // the procedural walk needs little help: the fall is the controller's
+  const metrics::Metric* survival = a.find("survival");
+  ASSERT_NE(survival, nullptr);
+  EXPECT_EQ(survival->worst_end, a.fall.end);
+  const nlohmann::json j = nlohmann::json::parse(metrics::report_json(a, {"dog walk", "dog", ""}));
+  EXPECT_NEAR(j["simulation"]["unassisted_fall_s"].get<double>(), a.fall.time_s, 1e-9);
+  EXPECT_EQ(j["simulation"]["before_the_fall"]["fewest_feet_down"], fewest);
+  EXPECT_EQ(j["metrics"]["survival"]["worst_window_s"][1].get<double>(), a.fall.time_s);
+  EXPECT_NE(html.find("in the half second before, the clip stands on as few as " + std::to_string(fewest) + " of 4 feet"),
+            std::string::npos);
 }
 
 TEST(Plausibility, SlidingFeetAreFootSlip) {
