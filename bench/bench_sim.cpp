@@ -41,7 +41,7 @@ void tracking(benchmark::State& state, const std::string& creature) {
   const std::vector<double> torques = sim::inverse_dynamics(s.model, s.motion, s.labels).hinge_torque_nm;
   sim::TrackingOptions o;
   o.assist = true;
-  for (auto _ : state) benchmark::DoNotOptimize(sim::track(s.model, s.motion, o, &torques));
+  for (auto _ : state) benchmark::DoNotOptimize(sim::track(s.model, s.motion, o, &torques, &s.labels));
   // Simulated seconds per wall-clock second: the real-time factor (the 10 s clip, whatever the substeps).
   state.counters["x_realtime"] = benchmark::Counter(10.0 * state.iterations(), benchmark::Counter::kIsRate);
 }

@@ -165,8 +165,8 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
   if (o.simulate) {
     sim::TrackingOptions assisted;
     assisted.assist = true;
-    const sim::TrackingTrace helped = sim::track(model, m, assisted, &id.hinge_torque_nm);
-    const sim::TrackingTrace alone = sim::track(model, m, {}, &id.hinge_torque_nm);
+    const sim::TrackingTrace helped = sim::track(model, m, assisted, &id.hinge_torque_nm, &labels);
+    const sim::TrackingTrace alone = sim::track(model, m, {}, &id.hinge_torque_nm, &labels);
     a.tracking_error_m = helped.tracking_error_m;
     a.survived_frames = {helped.survived_frames, alone.survived_frames};
     a.failure = alone.failure;

@@ -22,10 +22,59 @@ void orientation_error(const mjtNum* to, const mjtNum* from, mjtNum* out) {
   mju_quat2Vel(out, diff, 1);
 }
 
+
+// The actuators' servo gains, frame by frame: a leg whose foot is in the air stiffer
+// (TrackingOptions::swing_stiffness), and each target's velocity lead (so the servo chases the
+// motion's velocity too).
+class ServoGains {
+ public:
+  ServoGains(const Creature& c, mjModel* stepped, const TrackingOptions& o) : m_(stepped), o_(o) {
+    const int nu = m_->nu;
+    kp_.resize(nu), kv_.resize(nu), lead_.resize(nu), stiffest_.assign(nu, 1.0), leg_.assign(nu, -1);
+    const double dt = m_->opt.timestep;
+    for (int i = 0; i < nu; ++i) {
+      kp_[i] = m_->actuator_gainprm[i * mjNGAIN], kv_[i] = -m_->actuator_biasprm[i * mjNBIAS + 2];
+      lead_[i] = kp_[i] > 0 ? kv_[i] / kp_[i] : 0;
+      const int joint = m_->actuator_trnid[2 * i];
+      if (kp_[i] > 0) stiffest_[i] = std::clamp(m_->dof_M0[m_->jnt_dofadr[joint]] / (4 * kp_[i] * dt * dt), 1.0, o.swing_stiffness);
+      // The foot whose leg this hinge moves: between the foot and the first body it shares with
+      // another foot (hips, and the shoulders' parent, belong to no leg).
+      const int body = m_->jnt_bodyid[joint];
+      auto on_leg = [&](size_t foot) {
+        for (int b = m_->geom_bodyid[c.sole_geom[foot]]; b > 0; b = m_->body_parentid[b]) {
+          if (b == body) return true;
+        }
+        return false;
+      };
+      for (size_t k = 0; k < c.sole_geom.size(); ++k) {
+        if (!on_leg(k)) continue;
+        leg_[i] = leg_[i] == -1 ? static_cast<int>(k) : -2;  // -2: on several legs
+      }
+      if (leg_[i] < 0) leg_[i] = -1;
+    }
+  }
+  void schedule(const motion::ContactLabels& contacts, int frame) {
+    for (int i = 0; i < m_->nu; ++i) {
+      const double scale = leg_[i] >= 0 && !contacts.in_contact(leg_[i], frame) ? stiffest_[i] : 1.0;
+      m_->actuator_gainprm[i * mjNGAIN] = scale * kp_[i];
+      m_->actuator_biasprm[i * mjNBIAS + 1] = -scale * kp_[i];
+      m_->actuator_biasprm[i * mjNBIAS + 2] = -std::sqrt(scale) * kv_[i];
+      lead_[i] = (kp_[i] > 0 ? kv_[i] / (std::sqrt(scale) * kp_[i]) : 0) + (scale > 1 ? o_.swing_lead_s : 0);
+    }
+  }
+  double lead_s(int actuator) const { return lead_[actuator]; }
+
+ private:
+  mjModel* m_;
+  const TrackingOptions& o_;
+  std::vector<double> kp_, kv_, lead_, stiffest_;
+  std::vector<int> leg_;
+};
+
 }  // namespace
 
 TrackingTrace track(const Creature& c, const motion::Motion& motion, const TrackingOptions& o,
-                    const std::vector<double>* feed_forward) {
+                    const std::vector<double>* feed_forward, const motion::ContactLabels* contacts) {
   // Whole substeps per frame: the model's time step, shortened so they add up to the frame time
   // exactly (otherwise the simulation falls behind the reference a little every frame).
   const double dt = motion.frame_time_s;
@@ -74,9 +123,12 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
       for (int b = m->geom_bodyid[g]; b > 0; b = m->body_parentid[b]) of_foot[g] = of_foot[g] || b == m->geom_bodyid[sole];
     }
   }
-  // The actuators' gain and damping, so a target velocity can ride on the position target.
-  std::vector<double> lead(nu, 0);
-  for (int i = 0; i < nu; ++i) lead[i] = m->actuator_gainprm[i * mjNGAIN] > 0 ? -m->actuator_biasprm[i * mjNBIAS + 2] / m->actuator_gainprm[i * mjNGAIN] : 0;
+  if (contacts && (contacts->feet.size() != c.sole_geom.size() || contacts->frames != t.frames)) {
+    throw Error("tracking: the contact labels have " + std::to_string(contacts->feet.size()) + " feet and " +
+                std::to_string(contacts->frames) + " frames, the model " + std::to_string(c.sole_geom.size()) + " feet and the motion " +
+                std::to_string(t.frames) + " frames");
+  }
+  ServoGains servo(c, stepped.get(), o);
   // The accelerations (linear, world; angular, world) of a critically damped spring at `omega`
   // (rad/s) pulling the root of `x` onto the root of the reference `r`.
   auto root_pull = [&](const mjData* r, const mjData* x, double omega, mjtNum lin[3], mjtNum ang[3]) {
@@ -164,13 +216,14 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   // One frame of control and physics, f → f + 1.
   long steps = 0;
   auto advance = [&](mjData* x, int f) {
+    if (contacts) servo.schedule(*contacts, f);
     for (int k = 0; k < substeps; ++k) {
       const double a = static_cast<double>(k) / substeps;
       // Reference state between frames f and f + 1.
       for (int i = 0; i < nq; ++i) ref->qpos[i] = (1 - a) * s.qpos[static_cast<size_t>(f) * nq + i] + a * s.qpos[static_cast<size_t>(f + 1) * nq + i];
       mju_normalize4(ref->qpos + 3);
       for (int i = 0; i < nv; ++i) ref->qvel[i] = (1 - a) * s.qvel[static_cast<size_t>(f) * nv + i] + a * s.qvel[static_cast<size_t>(f + 1) * nv + i];
-      for (int i = 0; i < nu; ++i) x->ctrl[i] = ref->qpos[7 + i] + lead[i] * ref->qvel[6 + i];
+      for (int i = 0; i < nu; ++i) x->ctrl[i] = ref->qpos[7 + i] + servo.lead_s(i) * ref->qvel[6 + i];
       mju_zero(x->qfrc_applied, nv);
       if (feed_forward) {
         const size_t H = nv - 6;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "motion/contacts.h"
 #include "sim/model.h"
 
 namespace puppetry::sim {
@@ -20,6 +21,14 @@ struct TrackingOptions {
   // (virtual model control).
   bool balance = true;
   double balance_hz = 1.5;
+  // With contact labels: the servo gains of a leg whose foot is in the air, × this (damping × its
+  // square root). A swinging leg carries no load, so a stiff servo puts the foot where the motion
+  // does; stance legs keep the compliance that absorbs the motion's small mismatches with the floor.
+  // Capped per hinge at the MJCF generator's stability margin (stiffness × step² ≤ inertia / 4).
+  double swing_stiffness = 4.0;
+  // … and its targets this far ahead of the motion: what is left of the stiff servo's lag. Without
+  // it the dog's walk fell after 2.3 s; with 5 to 15 ms it walked its whole 6 s.
+  double swing_lead_s = 0.01;
 };
 
 struct TrackingTrace {
@@ -38,7 +47,9 @@ struct TrackingTrace {
 };
 
 // `feed_forward` (may be null): hinge torques per frame from inverse_dynamics, added to the PD.
+// `contacts` (may be null): the motion's contact labels, one foot per sole of the creature, in
+// order; they schedule the swing legs' servo gains.
 TrackingTrace track(const Creature& creature, const motion::Motion& motion, const TrackingOptions& options = {},
-                    const std::vector<double>* feed_forward = nullptr);
+                    const std::vector<double>* feed_forward = nullptr, const motion::ContactLabels* contacts = nullptr);
 
 }  // namespace puppetry::sim

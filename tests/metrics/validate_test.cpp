@@ -57,31 +57,9 @@ TEST(Plausibility, ACleanGaitPassesTheKinematicAndDynamicChecks) {
   EXPECT_GT(a.find("contact_f1")->value, 0.8);  // the assisted rollout steps where the labels do
   const std::string html = metrics::report_html(a, {"dog walk", "dog", ""}, s.motion, s.creature.roles());
   EXPECT_NE(html.find("simulated"), std::string::npos);  // the rollout's contact bands
-  // The unassisted rollout does not yet keep this walk up; the report says when it fell and what
-  // the clip asked for in the half second before, recomputed here from the labels.
-  ASSERT_LT(a.survived_frames[1], a.frames - 1);
-  EXPECT_NEAR(a.fall.time_s, a.survived_frames[1] * a.frame_time_s, 1e-9);
-  EXPECT_EQ(a.fall.end, a.survived_frames[1]);
-  EXPECT_EQ(a.fall.end - a.fall.begin, 30);  // half a second at 60 fps
-  int fewest = a.feet;
-  for (int f = a.fall.begin; f <= a.fall.end; ++f) {
-    int down = 0;
-    for (int k = 0; k < a.feet; ++k) down += a.contact[static_cast<size_t>(f) * a.feet + k];
-    fewest = std::min(fewest, down);
-  }
-  EXPECT_EQ(a.fall.fewest_feet_down, fewest);
-  EXPECT_LE(fewest, 3);  // a walk lifts a foot at a time at least
-  EXPECT_GE(a.fall.most_residual_force, 0);
-  EXPECT_LT(a.fall.most_residual_force, 0.35);  // the procedural walk needs little help: the fall is the controller's
-  const metrics::Metric* survival = a.find("survival");
-  ASSERT_NE(survival, nullptr);
-  EXPECT_EQ(survival->worst_end, a.fall.end);
-  const nlohmann::json j = nlohmann::json::parse(metrics::report_json(a, {"dog walk", "dog", ""}));
-  EXPECT_NEAR(j["simulation"]["unassisted_fall_s"].get<double>(), a.fall.time_s, 1e-9);
-  EXPECT_EQ(j["simulation"]["before_the_fall"]["fewest_feet_down"], fewest);
-  EXPECT_EQ(j["metrics"]["survival"]["worst_window_s"][1].get<double>(), a.fall.time_s);
-  EXPECT_NE(html.find("in the half second before, the clip stands on as few as " + std::to_string(fewest) + " of 4 feet"),
-            std::string::npos);
+  // Swing legs stiff, stance legs compliant: the unassisted rollout keeps the walk up.
+  EXPECT_EQ(verdict_of(a, "survival"), metrics::Verdict::Pass) << a.failure;
+  EXPECT_LT(a.fall.time_s, 0);
 }
 
 TEST(Plausibility, SlidingFeetAreFootSlip) {
@@ -108,6 +86,42 @@ TEST(Plausibility, ThreeTimesTooFastNeedsAHandOfGod) {
   motion::Motion m = s.motion;
   m.frame_time_s /= 3;
   EXPECT_EQ(verdict_of(analyse(s, m), "residual_force"), metrics::Verdict::Fail);
+}
+
+// When the unassisted rollout falls, the report says when, and what the clip asked for in the
+// half second before (recomputed here from the analysis's own traces).
+TEST(Plausibility, AFallIsExplainedByWhatTheClipAskedForBeforeIt) {
+  const Subject s = dog_walk();
+  motion::Motion fast = s.motion;
+  fast.frame_time_s /= 3;  // three times too fast: no dog keeps this up
+  const metrics::ClipAnalysis a = analyse(s, fast, true);
+  ASSERT_LT(a.survived_frames[1], a.frames - 1);
+  EXPECT_NEAR(a.fall.time_s, a.survived_frames[1] * a.frame_time_s, 1e-9);
+  EXPECT_EQ(a.fall.end, a.survived_frames[1]);
+  EXPECT_EQ(a.fall.begin, std::max(0, a.fall.end - static_cast<int>(std::lround(0.5 / a.frame_time_s))));
+  int fewest = a.feet;
+  double most = 0;
+  for (int f = a.fall.begin; f <= a.fall.end; ++f) {
+    int down = 0;
+    for (int k = 0; k < a.feet; ++k) down += a.contact[static_cast<size_t>(f) * a.feet + k];
+    fewest = std::min(fewest, down);
+    most = std::max(most, a.residual_force[f]);
+  }
+  EXPECT_EQ(a.fall.fewest_feet_down, fewest);
+  EXPECT_DOUBLE_EQ(a.fall.most_residual_force, most);
+  EXPECT_GT(most, 0.35);  // the fast walk needs a hand of God: the fall is the motion's
+  EXPECT_GE(a.fall.most_zmp_outside_m, 0);
+  const metrics::Metric* survival = a.find("survival");
+  ASSERT_NE(survival, nullptr);
+  EXPECT_EQ(survival->verdict, metrics::Verdict::Warn);
+  EXPECT_EQ(survival->worst_end, a.fall.end);
+  const nlohmann::json j = nlohmann::json::parse(metrics::report_json(a, {"fast dog walk", "dog", ""}));
+  EXPECT_NEAR(j["simulation"]["unassisted_fall_s"].get<double>(), a.fall.time_s, 1e-9);
+  EXPECT_EQ(j["simulation"]["before_the_fall"]["fewest_feet_down"], fewest);
+  EXPECT_NEAR(j["metrics"]["survival"]["worst_window_s"][1].get<double>(), a.fall.time_s, 1e-9);
+  const std::string html = metrics::report_html(a, {"fast dog walk", "dog", ""}, fast, s.creature.roles());
+  EXPECT_NE(html.find("in the half second before, the clip stands on as few as " + std::to_string(fewest) + " of 4 feet"),
+            std::string::npos);
 }
 
 TEST(Plausibility, JitterIsJitter) {

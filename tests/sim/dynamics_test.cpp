@@ -37,9 +37,9 @@ double percentile_of(std::vector<double> v, double q) {
   return v[static_cast<size_t>(q * (v.size() - 1))];
 }
 
-sim::InverseDynamicsTrace analyse(const Case& c, const motion::Motion& m) {
-  return sim::inverse_dynamics(c.model, m, motion::label_contacts(m, c.creature.roles()));
-}
+motion::ContactLabels labels_of(const Case& c, const motion::Motion& m) { return motion::label_contacts(m, c.creature.roles()); }
+
+sim::InverseDynamicsTrace analyse(const Case& c, const motion::Motion& m) { return sim::inverse_dynamics(c.model, m, labels_of(c, m)); }
 
 TEST(InverseDynamics, StandingNeedsNoHandOfGod) {
   for (const char* creature : {"human", "dog", "hexapod"}) {
@@ -69,7 +69,8 @@ TEST(Tracking, TheAssistCarriesAWalkCloselyAndStandingNeedsNone) {
     sim::TrackingOptions o;
     o.assist = true;
     const std::vector<double> torques = analyse(c, c.motion).hinge_torque_nm;
-    const sim::TrackingTrace t = sim::track(c.model, c.motion, o, &torques);
+    const motion::ContactLabels labels = labels_of(c, c.motion);
+    const sim::TrackingTrace t = sim::track(c.model, c.motion, o, &torques, &labels);
     EXPECT_EQ(t.survived_frames, t.frames) << creature;
     EXPECT_LT(percentile_of(t.tracking_error_m, 0.5), 0.04) << creature;
   }
@@ -77,7 +78,8 @@ TEST(Tracking, TheAssistCarriesAWalkCloselyAndStandingNeedsNone) {
   for (const char* creature : {"human", "dog"}) {
     const Case idle = make(creature, "idle", 4);
     const std::vector<double> torques = analyse(idle, idle.motion).hinge_torque_nm;
-    const sim::TrackingTrace alone = sim::track(idle.model, idle.motion, {}, &torques);
+    const motion::ContactLabels labels = labels_of(idle, idle.motion);
+    const sim::TrackingTrace alone = sim::track(idle.model, idle.motion, {}, &torques, &labels);
     EXPECT_EQ(alone.survived_frames, alone.frames) << creature << ": " << alone.failure;
     EXPECT_LT(percentile_of(alone.tracking_error_m, 0.9), 0.03) << creature;
   }
@@ -87,10 +89,29 @@ TEST(Tracking, AHexapodWalksWithoutHelp) {
   for (const char* gait : {"tripod", "wave"}) {
     const Case c = make("hexapod", gait, 4);
     const std::vector<double> torques = analyse(c, c.motion).hinge_torque_nm;
-    const sim::TrackingTrace alone = sim::track(c.model, c.motion, {}, &torques);
+    const motion::ContactLabels labels = labels_of(c, c.motion);
+    const sim::TrackingTrace alone = sim::track(c.model, c.motion, {}, &torques, &labels);
     EXPECT_EQ(alone.survived_frames, alone.frames) << gait << ": " << alone.failure;
     EXPECT_LT(percentile_of(alone.tracking_error_m, 0.5), 0.035) << gait;  // measured 1.9 and 2.5 cm (a 10 cm leg)
   }
+}
+
+// Swing legs stiff, stance legs compliant: the dog's walk stays up on its own for its whole 6 s
+// (with one stiffness for all legs it fell after 1.9 s).
+TEST(Tracking, ADogWalksWithoutHelp) {
+  const Case c = make("dog", "walk", 6);
+  const std::vector<double> torques = analyse(c, c.motion).hinge_torque_nm;
+  const motion::ContactLabels labels = labels_of(c, c.motion);
+  const sim::TrackingTrace alone = sim::track(c.model, c.motion, {}, &torques, &labels);
+  EXPECT_EQ(alone.survived_frames, alone.frames) << alone.failure;
+  EXPECT_LT(percentile_of(alone.tracking_error_m, 0.5), 0.05);
+}
+
+TEST(Tracking, LabelsOfAnotherMotionAreRefused) {
+  const Case c = make("dog", "walk", 2);
+  const Case other = make("dog", "walk", 3);
+  const motion::ContactLabels wrong = labels_of(other, other.motion);
+  EXPECT_THROW(sim::track(c.model, c.motion, {}, nullptr, &wrong), motion::Error);
 }
 
 TEST(Tracking, AFastMotionNeedsMoreAssist) {
@@ -101,7 +122,8 @@ TEST(Tracking, AFastMotionNeedsMoreAssist) {
   o.assist = true;
   auto mean_assist = [&](const motion::Motion& m) {
     const std::vector<double> torques = analyse(c, m).hinge_torque_nm;
-    const sim::TrackingTrace t = sim::track(c.model, m, o, &torques);
+    const motion::ContactLabels labels = labels_of(c, m);
+    const sim::TrackingTrace t = sim::track(c.model, m, o, &torques, &labels);
     double sum = 0;
     for (double f : t.assist_force_n) sum += f / t.frames;
     return sum / t.weight_n;
