@@ -32,6 +32,7 @@ struct ValidateCommand {
 
 struct Subject {
   motion::Motion motion;
+  int dropped_frames = 0;  // leading frames cut off by a jump (CMU's synthetic T-pose)
   motion::Roles roles;
   models::BodySpec spec;
   std::string creature;
@@ -43,6 +44,8 @@ struct Subject {
 Subject subject_of(const std::string& input, const std::string& given_creature, const FrameOptions& frame) {
   Subject s;
   motion::Motion m = load_canonical(input, frame);
+  s.dropped_frames = motion::leading_jump_frames(m);
+  if (s.dropped_frames > 0) m = motion::crop(m, s.dropped_frames, m.frame_count());
   const std::string creature = given_creature.empty() ? builtin_creature(input) : given_creature;
   if (!creature.empty()) {
     const models::Creature c = models::load_creature(creature);
@@ -79,7 +82,7 @@ metrics::ClipAnalysis validate_one(const ValidateCommand& o, const std::string& 
   metrics::AnalysisOptions ao;
   ao.simulate = !o.no_sim;
   metrics::ClipAnalysis a = metrics::analyse_clip(target.motion, target.spec, target.roles, ao);
-  metrics::ReportInfo info{input, target.creature, o.source};
+  metrics::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
   if (!o.source.empty()) {
     const Subject source = subject_of(o.source, o.source_creature, o.frame);
     const metrics::ClipAnalysis s = metrics::analyse_clip(source.motion, source.spec, source.roles, ao);

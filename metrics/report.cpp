@@ -120,6 +120,7 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
   j["clip"] = info.clip;
   j["creature"] = info.creature;
   if (!info.source.empty()) j["source"] = info.source;
+  if (info.dropped_leading_frames > 0) j["dropped_leading_frames"] = info.dropped_leading_frames;
   j["verdict"] = verdict_name(a.verdict);
   j["frames"] = a.frames;
   j["seconds"] = a.frames * a.frame_time_s;
@@ -162,7 +163,11 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
                   ".badge{display:inline-block;padding:4px 12px;border-radius:4px;font-weight:bold}</style></head><body>\n";
   h += "<h1>" + svg_escape(info.clip) + "</h1>\n<p>creature: " + svg_escape(info.creature) +
        (info.source.empty() ? "" : " · source: " + svg_escape(info.source)) + " · " + fmt(seconds, "%.1f") + " s, " +
-       std::to_string(a.frames) + " frames</p>\n";
+       std::to_string(a.frames) + " frames" +
+       (info.dropped_leading_frames > 0 ? " (the first " + std::to_string(info.dropped_leading_frames) +
+                                              " dropped: a jump cuts them off from the take)"
+                                        : "") +
+       "</p>\n";
   h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
   if (a.survived_frames.size() == 2) {
     h += " · unassisted rollout: " + std::to_string(a.survived_frames[1]) + "/" + std::to_string(a.frames) + " frames";

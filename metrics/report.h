@@ -12,6 +12,7 @@ namespace puppetry::metrics {
 
 struct ReportInfo {
   std::string clip, creature, source;  // names shown in the report
+  int dropped_leading_frames = 0;      // frames cut from the clip's start before the analysis (a jump)
 };
 
 std::string report_json(const ClipAnalysis& analysis, const ReportInfo& info);

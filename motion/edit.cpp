@@ -6,6 +6,7 @@
 #include <set>
 
 #include "motion/error.h"
+#include "motion/normalise.h"
 
 namespace puppetry::motion {
 
@@ -161,6 +162,32 @@ Motion crop(const Motion& m, int first, int end) {
   out.rotations.assign(m.rotations.begin() + first * J, m.rotations.begin() + end * J);
   out.translations.assign(m.translations.begin() + first * J, m.translations.begin() + end * J);
   return out;
+}
+
+int leading_jump_frames(const Motion& m) {
+  const int F = m.frame_count(), J = m.joint_count();
+  if (F < 4 || J == 0) return 0;
+  const double scale = std::max(1e-6, rest_height(m.skeleton));
+  // Per frame step: root travel in rest heights, and the largest joint turn in radians.
+  std::vector<double> travel(F - 1), turn(F - 1, 0);
+  for (int f = 0; f + 1 < F; ++f) {
+    travel[f] = (m.root_position(f + 1) - m.root_position(f)).norm() / scale;
+    for (int j = 0; j < J; ++j) turn[f] = std::max(turn[f], angle_between(m.rotation(f, j), m.rotation(f + 1, j)));
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double usual_travel = median(travel), usual_turn = median(turn);
+  int cut = 0;
+  for (int f = 0; f < std::min(10, F - 2); ++f) {
+    const bool teleport = travel[f] > 0.25 && travel[f] > 10 * usual_travel;
+    const bool snap = turn[f] > 0.5 && turn[f] > 10 * usual_turn;
+    // … and the take moves on calmly after it (a fast start keeps moving fast).
+    const bool calm_after = travel[f + 1] <= 3 * usual_travel + 1e-9 && turn[f + 1] <= 3 * usual_turn + 1e-9;
+    if ((teleport || snap) && calm_after) cut = f + 1;
+  }
+  return cut;
 }
 
 Motion concatenate(const Motion& a, const Motion& b) {

@@ -25,6 +25,11 @@ Motion rotate_about_up(const Motion& motion, double angle_rad);
 Motion translate(const Motion& motion, const Vec3& offset);
 // Frames [first, end). Throws Error on an empty or out-of-range span.
 Motion crop(const Motion& motion, int first, int end);
+// How many leading frames a jump cuts off from the rest of the clip (CMU's synthetic T-pose
+// frames, a rest pose keyed before the take), 0 when it starts smoothly. A jump, within the first
+// 10 frames: in one frame the root travels over a quarter of the rest height, or a joint turns
+// over 0.5 rad, and over 10× the clip's median step, and the next step is within 3× the median.
+int leading_jump_frames(const Motion& motion);
 // `b` after `a`; the skeletons must match in names, parents and channels, and so must frame times.
 Motion concatenate(const Motion& a, const Motion& b);
 // Resamples to `fps` over the same duration: slerp for rotations, lerp for translations.

@@ -271,6 +271,21 @@ TEST(CliValidate, ABatchListsEveryClipAndNamesTheUnreadable) {
   fs::remove_all(out);
 }
 
+// CMU's files start with a synthetic T-pose frame; validating from it would start the rollouts
+// with a jump. The report drops it and says so.
+TEST(CliValidateShared, CmusSyntheticTPoseFrameIsDroppedAndReported) {
+  REQUIRE_SHARED_DATA();
+  const std::string dir = tmp("validate_cmu");
+  fs::remove_all(dir);
+  const Result r = run("validate " + puppetry::test::shared_file("cmu-cgspeed-mb/02_01.bvh") + " --no-sim -o " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string json = puppetry::motion::read_file(dir + "/report.json");
+  EXPECT_EQ(json_number(json, "dropped_leading_frames"), 1);
+  EXPECT_EQ(json_number(json, "frames"), 343);  // of 344
+  EXPECT_NE(puppetry::motion::read_file(dir + "/report.html").find("the first 1 dropped"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(CliValidate, WritesReportsAndRefusesBadInput) {
   const std::string dir = tmp("validate");
   fs::remove_all(dir);

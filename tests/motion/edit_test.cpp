@@ -143,3 +143,32 @@ TEST(EditShared, MirrorOnRealDogIsAnInvolutionAndKeepsItsSize) {
   const Motion r = mirror(m, map, axis);
   EXPECT_LT(worst_point_error(forward_kinematics(m), forward_kinematics(mirror(r, map, axis))), 1e-9);
 }
+
+TEST(Edit, LeadingJumpFramesFindsAPoseKeyedBeforeTheTake) {
+  const Motion walk = puppetry::test::human_walk();
+  EXPECT_EQ(leading_jump_frames(walk), 0);
+  // Two frames of the rest pose at the origin, then the take two meters away (CMU's 07_12 starts so).
+  const Motion take = translate(walk, Vec3(2, 0, 0));
+  const Motion keyed = concatenate(rest_motion(walk.skeleton, 2, walk.frame_time_s), take);
+  ASSERT_EQ(leading_jump_frames(keyed), 2);
+  EXPECT_LT(worst_point_error(forward_kinematics(crop(keyed, 2, keyed.frame_count())), forward_kinematics(take)), 1e-12);
+  // A jump later in the clip is the take's own business.
+  const Motion late = concatenate(crop(take, 0, 20), translate(crop(take, 20, take.frame_count()), Vec3(1, 0, 0)));
+  EXPECT_EQ(leading_jump_frames(late), 0);
+}
+
+TEST(EditShared, CmuClipsStartWithSyntheticTPoseFramesAndOthersDoNot) {
+  REQUIRE_SHARED_DATA();
+  for (const std::string& path : puppetry::test::shared_bvh_files("cmu-cgspeed-mb")) {
+    const Motion m = read_bvh(path);
+    const int cut = leading_jump_frames(m);
+    // Every clip of this set has one (07_12 has two); the frames after them move smoothly.
+    EXPECT_GE(cut, 1) << path;
+    EXPECT_LE(cut, 2) << path;
+    EXPECT_EQ(leading_jump_frames(crop(m, cut, m.frame_count())), 0) << path;
+  }
+  // Mocap that starts in the take, and keyframed clips, fast starts (human_Jump_Start) included.
+  for (const char* set : {"mann-dog", "mesh2motion-cc0"}) {
+    for (const std::string& path : puppetry::test::shared_bvh_files(set)) EXPECT_EQ(leading_jump_frames(read_bvh(path)), 0) << path;
+  }
+}
