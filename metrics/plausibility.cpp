@@ -173,7 +173,7 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
     a.fall = fall_context(alone, labels, id, dt);
     std::vector<double> assist(a.frames);
     for (int f = 0; f < a.frames; ++f) assist[f] = helped.assist_force_n[f] / helped.weight_n;
-    // Survival warns but never fails: joint-space PD with leg balance does not yet keep walks up.
+    // Survival warns but never fails: the controller does not yet keep trots, runs or real mocap up.
     a.metrics.push_back(graded("survival", "", "fraction of the clip the creature tracks without help before it falls",
                                static_cast<double>(alone.survived_frames) / std::max(1, alone.frames), 0, 0));
     a.metrics.back().verdict = alone.survived_frames >= alone.frames - 1 ? Verdict::Pass : Verdict::Warn;

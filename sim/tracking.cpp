@@ -22,7 +22,6 @@ void orientation_error(const mjtNum* to, const mjtNum* from, mjtNum* out) {
   mju_quat2Vel(out, diff, 1);
 }
 
-
 // The actuators' servo gains, frame by frame: a leg whose foot is in the air stiffer
 // (TrackingOptions::swing_stiffness), and each target's velocity lead (so the servo chases the
 // motion's velocity too).
