@@ -164,7 +164,8 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
   h += "<h1>" + svg_escape(info.clip) + "</h1>\n<p>creature: " + svg_escape(info.creature) +
        (info.source.empty() ? "" : " · source: " + svg_escape(info.source)) + " · " + fmt(seconds, "%.1f") + " s, " +
        std::to_string(a.frames) + " frames" +
-       (info.dropped_leading_frames > 0 ? " (the first " + std::to_string(info.dropped_leading_frames) +
+       (info.dropped_leading_frames > 0 ? " (the file's first " + std::to_string(info.dropped_leading_frames) +
+                                              (info.dropped_leading_frames == 1 ? " frame" : " frames") +
                                               " dropped: a jump cuts them off from the take)"
                                         : "") +
        "</p>\n";

@@ -282,7 +282,7 @@ TEST(CliValidateShared, CmusSyntheticTPoseFrameIsDroppedAndReported) {
   const std::string json = puppetry::motion::read_file(dir + "/report.json");
   EXPECT_EQ(json_number(json, "dropped_leading_frames"), 1);
   EXPECT_EQ(json_number(json, "frames"), 343);  // of 344
-  EXPECT_NE(puppetry::motion::read_file(dir + "/report.html").find("the first 1 dropped"), std::string::npos);
+  EXPECT_NE(puppetry::motion::read_file(dir + "/report.html").find("the file's first 1 frame dropped"), std::string::npos);
   fs::remove_all(dir);
 }
 
