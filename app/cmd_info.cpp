@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "motion/contacts.h"
+#include "motion/edit.h"
 #include "motion/roles.h"
 
 namespace puppetry::app {
@@ -48,6 +49,7 @@ json describe(const std::string& input, const InfoOptions& o, const RoleOverride
                    {"channel_layouts", layouts},
                    {"channels_per_frame", skel.total_channels()}};
   j["frames"] = m.frame_count();
+  j["leading_jump_frames"] = leading_jump_frames(m);  // validate drops them (CMU's synthetic T-pose)
   j["fps"] = m.fps();
   j["duration_s"] = m.duration_s();
   j["unit"] = {{"name", unit_name(report.unit)}, {"detected", report.unit_detected}, {"reason", report.unit_reason},
@@ -78,6 +80,9 @@ void print_text(const json& j) {
     std::printf("             %3d × %s\n", count.get<int>(), layout.c_str());
   std::printf("  frames     %d at %.4g fps (%.3f s)\n", j["frames"].get<int>(), j["fps"].get<double>(),
               j["duration_s"].get<double>());
+  if (const int lead = j["leading_jump_frames"].get<int>(); lead > 0) {
+    std::printf("             the first %d cut off from the take by a jump (a synthetic pose): validate drops them\n", lead);
+  }
   std::printf("  unit       %s%s: %s\n", j["unit"]["name"].get<std::string>().c_str(),
               j["unit"]["detected"].get<bool>() ? " (detected)" : "", j["unit"]["reason"].get<std::string>().c_str());
   std::printf("  up axis    %s%s: %s\n", j["up_axis"]["name"].get<std::string>().c_str(),

@@ -284,6 +284,12 @@ TEST(CliValidateShared, CmusSyntheticTPoseFrameIsDroppedAndReported) {
   EXPECT_EQ(json_number(json, "frames"), 343);  // of 344
   EXPECT_NE(puppetry::motion::read_file(dir + "/report.html").find("the file's first 1 frame dropped"), std::string::npos);
   fs::remove_all(dir);
+  // info says so too, and validate is what drops them.
+  const Result info = run("info --json " + puppetry::test::shared_file("cmu-cgspeed-mb/07_12.bvh"));
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_EQ(json_number(info.out, "leading_jump_frames"), 2);
+  const Result text = run("info " + puppetry::test::shared_file("cmu-cgspeed-mb/07_12.bvh"));
+  EXPECT_NE(text.out.find("the first 2 cut off from the take by a jump"), std::string::npos) << text.out;
 }
 
 TEST(CliValidate, WritesReportsAndRefusesBadInput) {
