@@ -17,6 +17,13 @@ void install_mujoco_error_handler() {
   (void)installed;
 }
 
+bool in_subtree(const mjModel* m, int body, int ancestor) {
+  for (int b = body; b > 0; b = m->body_parentid[b]) {
+    if (b == ancestor) return true;
+  }
+  return ancestor == 0;  // the world holds everything
+}
+
 ModelPtr load_mjcf(const std::string& xml, const std::string& name) {
   install_mujoco_error_handler();
   auto vfs = std::make_unique<mjVFS>();  // about 2 MB: never on the stack

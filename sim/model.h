@@ -29,6 +29,9 @@ using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 // everything in sim/ before it calls MuJoCo (idempotent).
 void install_mujoco_error_handler();
 
+// Whether `body` is `ancestor` or hangs below it in the model's body tree.
+bool in_subtree(const mjModel* model, int body, int ancestor);
+
 // Compiles MJCF text held in memory (through MuJoCo's virtual file system). Throws Error with
 // MuJoCo's message, naming `name`.
 ModelPtr load_mjcf(const std::string& xml, const std::string& name = "model.xml");

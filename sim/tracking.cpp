@@ -36,20 +36,16 @@ class ServoGains {
       lead_[i] = kp_[i] > 0 ? kv_[i] / kp_[i] : 0;
       const int joint = m_->actuator_trnid[2 * i];
       if (kp_[i] > 0) stiffest_[i] = std::clamp(m_->dof_M0[m_->jnt_dofadr[joint]] / (4 * kp_[i] * dt * dt), 1.0, o.swing_stiffness);
-      // The foot whose leg this hinge moves: between the foot and the first body it shares with
-      // another foot (hips, and the shoulders' parent, belong to no leg).
+      // The foot whose leg this hinge moves: the one foot below it (hips, and the shoulders'
+      // parent, carry several feet and belong to no leg).
       const int body = m_->jnt_bodyid[joint];
-      auto on_leg = [&](size_t foot) {
-        for (int b = m_->geom_bodyid[c.sole_geom[foot]]; b > 0; b = m_->body_parentid[b]) {
-          if (b == body) return true;
-        }
-        return false;
-      };
+      int feet_below = 0;
       for (size_t k = 0; k < c.sole_geom.size(); ++k) {
-        if (!on_leg(k)) continue;
-        leg_[i] = leg_[i] == -1 ? static_cast<int>(k) : -2;  // -2: on several legs
+        if (!in_subtree(m_, m_->geom_bodyid[c.sole_geom[k]], body)) continue;
+        ++feet_below;
+        leg_[i] = static_cast<int>(k);
       }
-      if (leg_[i] < 0) leg_[i] = -1;
+      if (feet_below != 1) leg_[i] = -1;
     }
   }
   void schedule(const motion::ContactLabels& contacts, int frame) {
@@ -119,7 +115,7 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
   // A foot's own parts (toes, the paw's capsule) may touch the floor; anything above it may not.
   for (int g = 0; g < m->ngeom; ++g) {
     for (int sole : c.sole_geom) {
-      for (int b = m->geom_bodyid[g]; b > 0; b = m->body_parentid[b]) of_foot[g] = of_foot[g] || b == m->geom_bodyid[sole];
+      of_foot[g] = of_foot[g] || in_subtree(m, m->geom_bodyid[g], m->geom_bodyid[sole]);
     }
   }
   if (contacts && (contacts->feet.size() != c.sole_geom.size() || contacts->frames != t.frames)) {
