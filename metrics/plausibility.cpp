@@ -33,7 +33,6 @@ FallContext fall_context(const sim::TrackingTrace& alone, const motion::ContactL
   if (alone.failure.empty()) return c;
   c.end = std::clamp(alone.survived_frames, 0, std::max(0, alone.frames - 1));
   c.begin = std::max(0, c.end - static_cast<int>(std::lround(0.5 / dt)));
-  c.time_s = c.end * dt;
   c.fewest_feet_down = static_cast<int>(labels.feet.size());
   for (int f = c.begin; f <= c.end; ++f) {
     int down = 0;

@@ -30,8 +30,8 @@ struct Metric {
 // What the clip asks for in the half second before the unassisted rollout fell: the numbers that
 // say whether the fall is the motion's (few feet down, outside help needed) or the controller's.
 struct FallContext {
-  double time_s = -1;                  // when the rollout ended; -1: it kept up to the end
-  int begin = -1, end = -1;            // frames of that half second, end = the fall
+  int begin = -1, end = -1;            // frames of that half second, end = the fall; -1: no fall
+  bool fell() const { return end >= 0; }
   int fewest_feet_down = 0;            // fewest labelled feet on the floor in it
   double most_residual_force = 0;      // × m·g: largest root force the contacts cannot give there
   double most_zmp_outside_m = 0;       // farthest the clip's zero-moment point lies off its support there

@@ -143,8 +143,8 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
   if (!a.survived_frames.empty()) {
     j["simulation"] = {{"assisted_frames", a.survived_frames[0]}, {"unassisted_frames", a.survived_frames[1]},
                        {"unassisted_failure", a.failure}};
-    if (a.fall.time_s >= 0) {
-      j["simulation"]["unassisted_fall_s"] = a.fall.time_s;
+    if (a.fall.fell()) {
+      j["simulation"]["unassisted_fall_s"] = a.fall.end * a.frame_time_s;
       j["simulation"]["before_the_fall"] = {{"window_s", {a.fall.begin * a.frame_time_s, a.fall.end * a.frame_time_s}},
                                             {"fewest_feet_down", a.fall.fewest_feet_down},
                                             {"most_residual_force_mg", a.fall.most_residual_force},
@@ -172,8 +172,8 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
   h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
   if (a.survived_frames.size() == 2) {
     h += " · unassisted rollout: " + std::to_string(a.survived_frames[1]) + "/" + std::to_string(a.frames) + " frames";
-    if (a.fall.time_s >= 0) {
-      h += " (" + svg_escape(a.failure) + " at " + fmt(a.fall.time_s, "%.2f") + " s; in the half second before, the clip stands on as few as " +
+    if (a.fall.fell()) {
+      h += " (" + svg_escape(a.failure) + " at " + fmt(a.fall.end * a.frame_time_s, "%.2f") + " s; in the half second before, the clip stands on as few as " +
            std::to_string(a.fall.fewest_feet_down) + " of " + std::to_string(a.feet) + " feet, needs up to " +
            fmt(a.fall.most_residual_force, "%.2f") + " m·g of outside force and puts its zero-moment point up to " +
            fmt_cm(a.fall.most_zmp_outside_m) + " off its support)";

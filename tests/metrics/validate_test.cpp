@@ -59,7 +59,7 @@ TEST(Plausibility, ACleanGaitPassesTheKinematicAndDynamicChecks) {
   EXPECT_NE(html.find("simulated"), std::string::npos);  // the rollout's contact bands
   // Swing legs stiff, stance legs compliant: the unassisted rollout keeps the walk up.
   EXPECT_EQ(verdict_of(a, "survival"), metrics::Verdict::Pass) << a.failure;
-  EXPECT_LT(a.fall.time_s, 0);
+  EXPECT_FALSE(a.fall.fell());
 }
 
 TEST(Plausibility, SlidingFeetAreFootSlip) {
@@ -96,7 +96,6 @@ TEST(Plausibility, AFallIsExplainedByWhatTheClipAskedForBeforeIt) {
   fast.frame_time_s /= 3;  // three times too fast: no dog keeps this up
   const metrics::ClipAnalysis a = analyse(s, fast, true);
   ASSERT_LT(a.survived_frames[1], a.frames - 1);
-  EXPECT_NEAR(a.fall.time_s, a.survived_frames[1] * a.frame_time_s, 1e-9);
   EXPECT_EQ(a.fall.end, a.survived_frames[1]);
   EXPECT_EQ(a.fall.begin, std::max(0, a.fall.end - static_cast<int>(std::lround(0.5 / a.frame_time_s))));
   int fewest = a.feet;
@@ -110,15 +109,16 @@ TEST(Plausibility, AFallIsExplainedByWhatTheClipAskedForBeforeIt) {
   EXPECT_EQ(a.fall.fewest_feet_down, fewest);
   EXPECT_DOUBLE_EQ(a.fall.most_residual_force, most);
   EXPECT_GT(most, 0.35);  // the fast walk needs a hand of God: the fall is the motion's
-  EXPECT_GE(a.fall.most_zmp_outside_m, 0);
   const metrics::Metric* survival = a.find("survival");
   ASSERT_NE(survival, nullptr);
   EXPECT_EQ(survival->verdict, metrics::Verdict::Warn);
   EXPECT_EQ(survival->worst_end, a.fall.end);
   const nlohmann::json j = nlohmann::json::parse(metrics::report_json(a, {"fast dog walk", "dog", ""}));
-  EXPECT_NEAR(j["simulation"]["unassisted_fall_s"].get<double>(), a.fall.time_s, 1e-9);
+  const double fall_s = a.survived_frames[1] * a.frame_time_s;
+  EXPECT_NEAR(j["simulation"]["unassisted_fall_s"].get<double>(), fall_s, 1e-9);
+  EXPECT_DOUBLE_EQ(j["simulation"]["before_the_fall"]["most_zmp_outside_m"].get<double>(), a.fall.most_zmp_outside_m);
   EXPECT_EQ(j["simulation"]["before_the_fall"]["fewest_feet_down"], fewest);
-  EXPECT_NEAR(j["metrics"]["survival"]["worst_window_s"][1].get<double>(), a.fall.time_s, 1e-9);
+  EXPECT_NEAR(j["metrics"]["survival"]["worst_window_s"][1].get<double>(), fall_s, 1e-9);
   const std::string html = metrics::report_html(a, {"fast dog walk", "dog", ""}, fast, s.creature.roles());
   EXPECT_NE(html.find("in the half second before, the clip stands on as few as " + std::to_string(fewest) + " of 4 feet"),
             std::string::npos);
