@@ -27,7 +27,7 @@ void orientation_error(const mjtNum* to, const mjtNum* from, mjtNum* out) {
 // motion's velocity too).
 class ServoGains {
  public:
-  ServoGains(const Creature& c, mjModel* stepped, const TrackingOptions& o) : m_(stepped), o_(o) {
+  ServoGains(const Creature& c, mjModel* stepped, const TrackingOptions& o) : m_(stepped), swing_lead_s_(o.swing_lead_s) {
     const int nu = m_->nu;
     kp_.resize(nu), kv_.resize(nu), lead_.resize(nu), stiffest_.assign(nu, 1.0), leg_.assign(nu, -1);
     const double dt = m_->opt.timestep;
@@ -54,14 +54,14 @@ class ServoGains {
       m_->actuator_gainprm[i * mjNGAIN] = scale * kp_[i];
       m_->actuator_biasprm[i * mjNBIAS + 1] = -scale * kp_[i];
       m_->actuator_biasprm[i * mjNBIAS + 2] = -std::sqrt(scale) * kv_[i];
-      lead_[i] = (kp_[i] > 0 ? kv_[i] / (std::sqrt(scale) * kp_[i]) : 0) + (scale > 1 ? o_.swing_lead_s : 0);
+      lead_[i] = (kp_[i] > 0 ? kv_[i] / (std::sqrt(scale) * kp_[i]) : 0) + (scale > 1 ? swing_lead_s_ : 0);
     }
   }
   double lead_s(int actuator) const { return lead_[actuator]; }
 
  private:
   mjModel* m_;
-  const TrackingOptions& o_;
+  double swing_lead_s_;
   std::vector<double> kp_, kv_, lead_, stiffest_;
   std::vector<int> leg_;
 };
