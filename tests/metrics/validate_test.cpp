@@ -233,6 +233,7 @@ TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
   for (const std::string& path : files) {
     SCOPED_TRACE(path);
     motion::Motion m = motion::normalise(motion::read_bvh(path));
+    m = motion::crop(m, motion::leading_jump_frames(m), m.frame_count());  // as validate does (CMU's T-pose)
     const motion::Roles roles = motion::detect_roles(m);
     // Rest the skeleton on its first frame so its body stands (MANN's zero pose lies flat).
     m = motion::rest_from_frame(m, 0);
