@@ -28,6 +28,9 @@ struct ValidateCommand {
   std::string input, source, creature, source_creature, output, batch;
   FrameOptions frame;
   bool no_sim = false;
+  bool search = false;
+  uint64_t search_seed = 1;
+  bool batch_mode = false;  // clips in parallel: each search on one thread
 };
 
 struct Subject {
@@ -81,7 +84,24 @@ metrics::ClipAnalysis validate_one(const ValidateCommand& o, const std::string& 
   const Subject target = subject_of(input, o.creature, o.frame);
   metrics::AnalysisOptions ao;
   ao.simulate = !o.no_sim;
+  ao.search = o.search;
+  ao.search_options.seed = o.search_seed;
+  if (o.batch_mode) {
+    ao.search_options.threads = 1;
+  } else {
+    // A line every tenth of the clip: the search takes minutes on a long one.
+    ao.search_progress = [input, last = -1](int done, int frames) mutable {
+      const int tenth = 10 * done / std::max(1, frames);
+      if (tenth != last) std::fprintf(stderr, "%s: search %d/%d frames\n", input.c_str(), done, frames), last = tenth;
+      return true;
+    };
+  }
   metrics::ClipAnalysis a = metrics::analyse_clip(target.motion, target.spec, target.roles, ao);
+  if (a.search) {
+    std::fprintf(stderr, "%s: search kept it up %d/%d frames (plain tracking %d) in %.1f s: %ld trials, %d backtracks, %.0f steps/s\n",
+                 input.c_str(), a.search->frames, a.frames, a.search->plain_frames, a.search->seconds, a.search->trials,
+                 a.search->backtracks, a.search->steps_per_second);
+  }
   metrics::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
   if (!o.source.empty()) {
     const Subject source = subject_of(o.source, o.source_creature, o.frame);
@@ -118,10 +138,15 @@ Runner add_validate_command(CLI::App& app) {
   cmd->add_option("--source-creature", o->source_creature, "The source's creature; default: derived from the source");
   cmd->add_option("-o,--output", o->output, "Output folder")->required();
   cmd->add_flag("--no-sim", o->no_sim, "Skip the forward tracking rollouts (kinematic and inverse-dynamics metrics only)");
+  cmd->add_flag("--search", o->search,
+                "Where plain tracking falls, search for corrections to the servo targets that keep the creature up "
+                "(survival is then the search's; minutes for a long clip)");
+  cmd->add_option("--search-seed", o->search_seed, "Seed of the search's random trials")->needs("--search");
   o->frame.add_to(*cmd);
   return [o]() {
     if (o->input.empty() == o->batch.empty()) throw motion::Error("give a clip or --batch FOLDER");
     if (o->input.empty()) {
+      o->batch_mode = true;
       std::vector<std::string> files;
       for (const auto& e : fs::recursive_directory_iterator(o->batch)) {
         if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path().string());

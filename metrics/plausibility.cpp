@@ -44,6 +44,33 @@ FallContext fall_context(const sim::TrackingTrace& alone, const motion::ContactL
   return c;
 }
 
+// The search's rollout where plain tracking (`plain`) fell. It may stand on every sole near the
+// floor, and its feed-forward is the inverse dynamics with those soles.
+struct SearchedRollout : SearchOutcome {
+  sim::TrackingTrace trace;
+};
+SearchedRollout search_rollout(const sim::Creature& model, const motion::Motion& m, const motion::ContactLabels& labels,
+                               const sim::ReplayTrace& replay, const AnalysisOptions& o, const sim::TrackingTrace& plain) {
+  const motion::ContactLabels support = sim::support_labels(labels, replay, o.support_height_m);
+  const sim::InverseDynamicsTrace id = sim::inverse_dynamics(model, m, support);
+  sim::SearchSummary s = sim::search_tracking(model, m, {}, &id.hinge_torque_nm, &support, o.search_options, o.search_progress);
+  SearchedRollout r;
+  r.plain_frames = plain.survived_frames;
+  r.frames = s.trace.survived_frames;
+  r.failure = s.trace.failure;
+  r.trials = s.trials;
+  r.backtracks = s.backtracks;
+  r.seconds = s.seconds;
+  r.steps_per_second = s.trace.steps_per_second;
+  const int reached = std::max(1, s.trace.survived_frames);
+  const std::vector<double> error(s.trace.tracking_error_m.begin(), s.trace.tracking_error_m.begin() + reached);
+  const std::vector<double> root(s.trace.root_error_m.begin(), s.trace.root_error_m.begin() + reached);
+  r.median_tracking_error_m = motion::percentile(error, 0.5);
+  r.p95_root_error_m = motion::percentile(root, 0.95);
+  r.trace = std::move(s.trace);
+  return r;
+}
+
 }  // namespace
 
 ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec, const motion::Roles& roles,
@@ -165,15 +192,23 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
     sim::TrackingOptions assisted;
     assisted.assist = true;
     const sim::TrackingTrace helped = sim::track(model, m, assisted, &id.hinge_torque_nm, &labels);
-    const sim::TrackingTrace alone = sim::track(model, m, {}, &id.hinge_torque_nm, &labels);
+    sim::TrackingTrace alone = sim::track(model, m, {}, &id.hinge_torque_nm, &labels);
+    if (o.search && !alone.failure.empty()) {
+      SearchedRollout searched = search_rollout(model, m, labels, replay, o, alone);
+      alone = std::move(searched.trace);
+      a.search = static_cast<const SearchOutcome&>(searched);
+    }
     a.tracking_error_m = helped.tracking_error_m;
+    a.alone_tracking_error_m = alone.tracking_error_m;
+    a.alone_root_error_m = alone.root_error_m;
     a.survived_frames = {helped.survived_frames, alone.survived_frames};
     a.failure = alone.failure;
     a.fall = fall_context(alone, labels, id, dt);
     std::vector<double> assist(a.frames);
     for (int f = 0; f < a.frames; ++f) assist[f] = helped.assist_force_n[f] / helped.weight_n;
     // Survival warns but never fails: the controller does not yet keep trots, runs or real mocap up.
-    a.metrics.push_back(graded("survival", "", "fraction of the clip the creature tracks without help before it falls",
+    a.metrics.push_back(graded("survival", "", a.search ? "fraction of the clip the creature tracks without help before it falls, searching for corrections to its servo targets"
+                                                        : "fraction of the clip the creature tracks without help before it falls",
                                static_cast<double>(alone.survived_frames) / std::max(1, alone.frames), 0, 0));
     a.metrics.back().verdict = alone.survived_frames >= alone.frames - 1 ? Verdict::Pass : Verdict::Warn;
     a.metrics.back().worst_begin = a.fall.begin, a.metrics.back().worst_end = a.fall.end;

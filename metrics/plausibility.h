@@ -10,6 +10,7 @@
 #include "motion/contacts.h"
 #include "motion/motion.h"
 #include "motion/roles.h"
+#include "sim/search.h"
 
 namespace puppetry::metrics {
 
@@ -37,6 +38,19 @@ struct FallContext {
   double most_zmp_outside_m = 0;       // farthest the clip's zero-moment point lies off its support there
 };
 
+// The sampled search's rollout (sim/search.h), run when plain tracking fell.
+struct SearchOutcome {
+  int plain_frames = 0;                // how far plain tracking got
+  int frames = 0;                      // how far the search got
+  std::string failure;                 // why it ended early ("" when it did not)
+  long trials = 0;
+  int backtracks = 0;
+  double seconds = 0;                  // wall clock (not in the report: it would not be deterministic)
+  double steps_per_second = 0;         // physics steps, all threads
+  double median_tracking_error_m = 0;  // of its rollout, up to where it ended
+  double p95_root_error_m = 0;
+};
+
 struct ClipAnalysis {
   std::vector<Metric> metrics;
   Verdict verdict = Verdict::Pass;
@@ -54,14 +68,22 @@ struct ClipAnalysis {
   std::vector<std::string> source_foot_names;
   std::vector<double> residual_force;      // per frame, × m·g
   std::vector<double> tracking_error_m;    // per frame, assisted rollout
-  std::vector<int> survived_frames;        // {assisted, unassisted}
+  std::vector<double> alone_tracking_error_m, alone_root_error_m;  // per frame, unassisted rollout, 0 after a fall
+  std::vector<int> survived_frames;        // {assisted, unassisted}: unassisted is the search's when it ran
   std::string failure;                     // why the unassisted rollout ended
   FallContext fall;
+  std::optional<SearchOutcome> search;
   const Metric* find(const std::string& id) const;
 };
 
 struct AnalysisOptions {
   bool simulate = true;  // forward tracking rollouts (the slowest part)
+  // Where plain tracking falls, search for servo-target corrections that keep the creature up
+  // (sim/search.h; a minute or more for a long clip). Survival is then the search's.
+  bool search = false;
+  sim::SearchOptions search_options;
+  sim::SearchProgress search_progress;
+  double support_height_m = 0.03;  // the search may stand on soles this close to the floor (sim::support_labels)
 };
 
 // `motion` canonical (normalise()), `spec` its body (models::body_spec), `roles` its roles with one

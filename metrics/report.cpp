@@ -150,6 +150,14 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
                                             {"most_residual_force_mg", a.fall.most_residual_force},
                                             {"most_zmp_outside_m", a.fall.most_zmp_outside_m}};
     }
+    if (a.search) {
+      // No wall-clock time here: the same seed and clip give the same report.
+      j["simulation"]["search"] = {{"plain_frames", a.search->plain_frames}, {"frames", a.search->frames},
+                                   {"failure", a.search->failure}, {"trials", a.search->trials},
+                                   {"backtracks", a.search->backtracks},
+                                   {"median_tracking_error_m", a.search->median_tracking_error_m},
+                                   {"p95_root_error_m", a.search->p95_root_error_m}};
+    }
   }
   return j.dump(2) + "\n";
 }
@@ -171,7 +179,14 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
        "</p>\n";
   h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
   if (a.survived_frames.size() == 2) {
-    h += " · unassisted rollout: " + std::to_string(a.survived_frames[1]) + "/" + std::to_string(a.frames) + " frames";
+    h += std::string(a.search ? " · unassisted rollout, searched: " : " · unassisted rollout: ") + std::to_string(a.survived_frames[1]) + "/" +
+         std::to_string(a.frames) + " frames";
+    if (a.search) {
+      h += " (plain tracking fell at " + fmt(a.search->plain_frames * a.frame_time_s, "%.2f") + " s; the search ran " +
+           std::to_string(a.search->trials) + " trial windows, backed up " + std::to_string(a.search->backtracks) +
+           " times; its median tracking error " + fmt_cm(a.search->median_tracking_error_m) + ", root within " +
+           fmt_cm(a.search->p95_root_error_m) + " of the motion 95 % of the time)";
+    }
     if (a.fall.fell()) {
       h += " (" + svg_escape(a.failure) + " at " + fmt(a.fall.end * a.frame_time_s, "%.2f") + " s; in the half second before, the clip stands on as few as " +
            std::to_string(a.fall.fewest_feet_down) + " of " + std::to_string(a.feet) + " feet, needs up to " +
@@ -226,6 +241,11 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
                                         {"residual force"}, "m·g");
   if (!a.tracking_error_m.empty()) {
     h += time_plot("tracking error under physics with the root assist", seconds, {a.tracking_error_m}, {"mean body error"}, "m");
+  }
+  // Without help, over the whole clip when the creature stayed up (a fall is told in words above).
+  if (a.survived_frames.size() == 2 && a.survived_frames[1] >= a.frames - 1 && !a.alone_tracking_error_m.empty()) {
+    h += time_plot(a.search ? "tracking error without help, searched rollout" : "tracking error without help", seconds,
+                   {a.alone_tracking_error_m, a.alone_root_error_m}, {"mean body error", "root error"}, "m");
   }
   h += "<h2>Gait phase</h2>\n<p>Mid-stance of each foot on a stride clock (cycles after the first foot's, clockwise), "
        "from sinusoid fits to the contact labels.</p>\n" +

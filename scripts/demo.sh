@@ -37,5 +37,7 @@ if [ -d "$data" ]; then
   "$puppetry" strip "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_D1_047z.svg"
   echo "== validation of every real dog clip (reports in $out/validate_mann/index.html)"
   "$puppetry" validate --batch "$data/mann-dog/bvh" -o "$out/validate_mann" 2>/dev/null
+  echo "== the MANN walk tracked without help for its whole 17.6 s by the search (a few minutes on two cores)"
+  "$puppetry" validate "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" --search -o "$out/validate_mann_walk_search"
 fi
 echo "demo outputs in $out (open the .svg strips and report.html files in a browser)" >&2

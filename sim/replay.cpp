@@ -60,4 +60,18 @@ ReplayTrace kinematic_replay(const Creature& c, const motion::Motion& motion) {
   return t;
 }
 
+motion::ContactLabels support_labels(const motion::ContactLabels& labels, const ReplayTrace& replay, double height_m) {
+  if (static_cast<int>(labels.feet.size()) != replay.feet || labels.frames != replay.frames) {
+    throw Error("support labels: the labels have " + std::to_string(labels.feet.size()) + " feet and " + std::to_string(labels.frames) +
+                " frames, the replay " + std::to_string(replay.feet) + " and " + std::to_string(replay.frames));
+  }
+  motion::ContactLabels support = labels;
+  for (int k = 0; k < replay.feet; ++k) {
+    for (int f = 0; f < replay.frames; ++f) {
+      if (replay.sole_height_m[static_cast<size_t>(f) * replay.feet + k] < height_m) support.contact[static_cast<size_t>(k) * support.frames + f] = 1;
+    }
+  }
+  return support;
+}
+
 }  // namespace puppetry::sim

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "motion/contacts.h"
 #include "sim/model.h"
 
 namespace puppetry::sim {
@@ -24,5 +25,10 @@ struct ReplayTrace {
 
 // `motion` must be of the creature's skeleton, canonical (meters, Y-up).
 ReplayTrace kinematic_replay(const Creature& creature, const motion::Motion& motion);
+
+// `labels` with every foot whose sole is within `height_m` of the floor counted as down: what a
+// controller may stand on. The labeller leaves out a paw that pivots or slides on the floor in a
+// turn, and a controller that lifts it then has one leg fewer than the motion leans on.
+motion::ContactLabels support_labels(const motion::ContactLabels& labels, const ReplayTrace& replay, double height_m);
 
 }  // namespace puppetry::sim

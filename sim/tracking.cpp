@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -58,6 +59,7 @@ class ServoGains {
     }
   }
   double lead_s(int actuator) const { return lead_[actuator]; }
+  int leg(int actuator) const { return leg_[actuator]; }
 
  private:
   mjModel* m_;
@@ -68,65 +70,78 @@ class ServoGains {
 
 }  // namespace
 
-TrackingTrace track(const Creature& c, const motion::Motion& motion, const TrackingOptions& o,
-                    const std::vector<double>* feed_forward, const motion::ContactLabels* contacts) {
-  // Whole substeps per frame: the model's time step, shortened so they add up to the frame time
-  // exactly (otherwise the simulation falls behind the reference a little every frame).
-  const double dt = motion.frame_time_s;
-  const int substeps = std::max(1, static_cast<int>(std::ceil(dt / c.model->opt.timestep - 1e-9)));
-  ModelPtr stepped(mj_copyModel(nullptr, c.model.get()));
-  stepped->opt.timestep = dt / substeps;
-  const mjModel* m = stepped.get();
-  DataPtr d(mj_makeData(m)), ref(mj_makeData(m));
-  const StateTrajectory s = state_trajectory(c, motion, 2);
-  const ReplayTrace kinematic = kinematic_replay(c, motion);
-  TrackingTrace t;
-  t.frames = s.frames;
-  t.weight_n = mj_getTotalmass(m) * 9.81;
-  t.tracking_error_m.assign(t.frames, 0);
-  t.assist_force_n.assign(t.frames, 0);
-  t.root_error_m.assign(t.frames, 0);
-  t.tilt_rad.assign(t.frames, 0);
-  t.assist_moment_nm.assign(t.frames, 0);
-  t.feet = static_cast<int>(c.sole_geom.size());
-  t.sole_contact.assign(static_cast<size_t>(t.frames) * t.feet, 0);
-  if (t.frames < 2) {
-    t.survived_frames = t.frames;
-    return t;
-  }
-  const double leg = std::max(0.1, s.qpos[2]);  // the root's height in the first frame: the length scale
-  const int nq = s.nq, nv = s.nv, nu = m->nu;
-  std::copy_n(s.qpos.data(), nq, d->qpos);
-  std::copy_n(s.qvel.data(), nv, d->qvel);
-  mj_forward(m, d.get());
-  const double mass = mj_getTotalmass(m), w = 2 * M_PI * o.assist_hz;
-  const int root = c.body_of_joint[0];
-  // The body's rotational inertia about its root in the first pose (point masses plus their own
-  // inertia), so the root's springs turn a long dog as firmly as a compact human.
-  auto own_inertia = [&](int b) { return (m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2]) / 3; };
-  double inertia = 0;
-  for (int b = 1; b < m->nbody; ++b) {
-    mjtNum arm[3];
-    mju_sub3(arm, d->xipos + 3 * b, d->xpos + 3 * root);
-    inertia += m->body_mass[b] * mju_dot3(arm, arm) + own_inertia(b);
-  }
-  inertia = std::max(inertia, 1e-6);
-  std::vector<bool> of_foot(m->ngeom, false);
-  // A foot's own parts (toes, the paw's capsule) may touch the floor; anything above it may not.
-  for (int g = 0; g < m->ngeom; ++g) {
-    for (int sole : c.sole_geom) {
-      of_foot[g] = of_foot[g] || in_subtree(m, m->geom_bodyid[g], m->geom_bodyid[sole]);
+struct Tracker::Impl {
+  const Creature& c;
+  const TrackingOptions o;
+  const std::vector<double>* feed_forward;
+  const motion::ContactLabels* contacts;
+  ModelPtr stepped;
+  const mjModel* m;
+  DataPtr ref;
+  StateTrajectory s;
+  ReplayTrace kinematic;
+  int substeps = 1, root = 0, nq = 0, nv = 0, nu = 0;
+  double leg = 0, mass = 0, inertia = 0, weight = 0;
+  std::vector<bool> of_foot;
+  std::optional<ServoGains> servo;
+  std::vector<mjtNum> jacp, jacr;
+  std::vector<double> sole_reach_m;
+  std::vector<int> touching;
+  mjtNum assist_force[3] = {0, 0, 0}, assist_moment[3] = {0, 0, 0};
+  std::vector<double> last_before;  // RolloutPoint::before of the last advance()
+
+  Impl(const Creature& creature, const motion::Motion& motion, const TrackingOptions& options,
+       const std::vector<double>* ff, const motion::ContactLabels* labels)
+      : c(creature), o(options), feed_forward(ff), contacts(labels) {
+    // Whole substeps per frame: the model's time step, shortened so they add up to the frame time
+    // exactly (otherwise the simulation falls behind the reference a little every frame).
+    const double dt = motion.frame_time_s;
+    substeps = std::max(1, static_cast<int>(std::ceil(dt / c.model->opt.timestep - 1e-9)));
+    stepped.reset(mj_copyModel(nullptr, c.model.get()));
+    stepped->opt.timestep = dt / substeps;
+    m = stepped.get();
+    ref.reset(mj_makeData(m));
+    s = state_trajectory(c, motion, 2);
+    kinematic = kinematic_replay(c, motion);
+    nq = s.nq, nv = s.nv, nu = m->nu;
+    mass = mj_getTotalmass(m);
+    weight = mass * 9.81;
+    root = c.body_of_joint[0];
+    leg = s.frames > 0 ? std::max(0.1, s.qpos[2]) : 0.1;
+    if (contacts && (contacts->feet.size() != c.sole_geom.size() || contacts->frames != s.frames)) {
+      throw Error("tracking: the contact labels have " + std::to_string(contacts->feet.size()) + " feet and " +
+                  std::to_string(contacts->frames) + " frames, the model " + std::to_string(c.sole_geom.size()) + " feet and the motion " +
+                  std::to_string(s.frames) + " frames");
     }
+    // The body's rotational inertia about its root in the first pose (point masses plus their own
+    // inertia), so the root's springs turn a long dog as firmly as a compact human.
+    if (s.frames > 0) {
+      std::copy_n(s.qpos.data(), nq, ref->qpos);
+      mj_kinematics(m, ref.get());
+      for (int b = 1; b < m->nbody; ++b) {
+        mjtNum arm[3];
+        mju_sub3(arm, ref->xipos + 3 * b, ref->xpos + 3 * root);
+        inertia += m->body_mass[b] * mju_dot3(arm, arm) + own_inertia(b);
+      }
+    }
+    inertia = std::max(inertia, 1e-6);
+    of_foot.assign(m->ngeom, false);
+    // A foot's own parts (toes, the paw's capsule) may touch the floor; anything above it may not.
+    for (int g = 0; g < m->ngeom; ++g) {
+      for (int sole : c.sole_geom) of_foot[g] = of_foot[g] || in_subtree(m, m->geom_bodyid[g], m->geom_bodyid[sole]);
+    }
+    servo.emplace(c, stepped.get(), o);
+    jacp.resize(3 * nv), jacr.resize(3 * nv);
+    // How far a sole reaches from its centre: half a flat sole's length (a paw's point carries no moment).
+    sole_reach_m.assign(m->ngeom, 0);
+    for (int g : c.sole_geom) sole_reach_m[g] = m->geom_type[g] == mjGEOM_CAPSULE ? m->geom_size[3 * g + 1] : 0;
   }
-  if (contacts && (contacts->feet.size() != c.sole_geom.size() || contacts->frames != t.frames)) {
-    throw Error("tracking: the contact labels have " + std::to_string(contacts->feet.size()) + " feet and " +
-                std::to_string(contacts->frames) + " frames, the model " + std::to_string(c.sole_geom.size()) + " feet and the motion " +
-                std::to_string(t.frames) + " frames");
-  }
-  ServoGains servo(c, stepped.get(), o);
+
+  double own_inertia(int b) const { return (m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2]) / 3; }
+
   // The accelerations (linear, world; angular, world) of a critically damped spring at `omega`
   // (rad/s) pulling the root of `x` onto the root of the reference `r`.
-  auto root_pull = [&](const mjData* r, const mjData* x, double omega, mjtNum lin[3], mjtNum ang[3]) {
+  void root_pull(const mjData* r, const mjData* x, double omega, mjtNum lin[3], mjtNum ang[3]) const {
     mjtNum err[3], w_world[3], w_ref[3];
     for (int i = 0; i < 3; ++i) lin[i] = omega * omega * (r->qpos[i] - x->qpos[i]) + 2 * omega * (r->qvel[i] - x->qvel[i]);
     orientation_error(r->qpos + 3, x->qpos + 3, err);
@@ -134,16 +149,11 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
     mju_rotVecMat(w_world, x->qvel + 3, x->xmat + 9 * root);
     mju_rotVecMat(w_ref, r->qvel + 3, x->xmat + 9 * root);
     for (int i = 0; i < 3; ++i) ang[i] = omega * omega * err[i] + 2 * omega * (w_ref[i] - w_world[i]);
-  };
+  }
+
   // Virtual model control: the wrench that would pull the root onto its reference, pushed into
   // the floor by the soles that touch it, as hinge torques −Jᵀ·F (added to the feed-forward).
-  const double wb = 2 * M_PI * o.balance_hz;
-  std::vector<mjtNum> jacp(3 * nv), jacr(3 * nv);
-  // How far a sole reaches from its centre: half a flat sole's length (a paw's point carries no moment).
-  std::vector<double> sole_reach_m(m->ngeom, 0);
-  for (int g : c.sole_geom) sole_reach_m[g] = m->geom_type[g] == mjGEOM_CAPSULE ? m->geom_size[3 * g + 1] : 0;
-  std::vector<int> touching;
-  auto balance_with_legs = [&](const mjData* r, mjData* x) {
+  void balance_with_legs(const mjData* r, mjData* x) {
     touching.clear();
     for (int i = 0; i < x->ncon; ++i) {
       const int g = c.on_floor(x->contact[i]);
@@ -151,7 +161,7 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
     }
     if (touching.empty()) return;
     mjtNum force[3], moment[3];
-    root_pull(r, x, wb, force, moment);
+    root_pull(r, x, 2 * M_PI * o.balance_hz, force, moment);
     mju_scl3(force, force, mass);
     mju_scl3(moment, moment, inertia);
     // The soles' forces F_k (and, for flat soles, moments M_k: an ankle's torque, a shift of the
@@ -182,15 +192,15 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
                                 jacr[dof] * mo[0] + jacr[nv + dof] * mo[1] + jacr[2 * nv + dof] * mo[2];
       }
     }
-  };
+  }
+
   // The root assist as a harness on every body: the acceleration and angular acceleration that
   // would pull the root onto its reference (springs at assist_hz), given to each body in
   // proportion to its mass and inertia. A spring on the root body alone would have to be weak to
   // stay stable (it is light), and then could not turn a long body.
-  mjtNum assist_force[3], assist_moment[3];
-  auto assist_whole_body = [&](const mjData* r, mjData* x) {
+  void assist_whole_body(const mjData* r, mjData* x) {
     mjtNum acc[3], alpha[3];
-    root_pull(r, x, w, acc, alpha);
+    root_pull(r, x, 2 * M_PI * o.assist_hz, acc, alpha);
     mju_zero3(assist_force);
     mju_zero3(assist_moment);
     const mjtNum* origin = x->xpos + 3 * root;
@@ -207,18 +217,17 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
       mju_addTo3(assist_moment, lever);
       mju_addTo3(assist_moment, tq);
     }
-  };
-  // One frame of control and physics, f → f + 1.
-  long steps = 0;
-  auto advance = [&](mjData* x, int f) {
-    if (contacts) servo.schedule(*contacts, f);
+  }
+
+  void advance(mjData* x, int f, const double* offset) {
+    if (contacts) servo->schedule(*contacts, f);
     for (int k = 0; k < substeps; ++k) {
       const double a = static_cast<double>(k) / substeps;
       // Reference state between frames f and f + 1.
       for (int i = 0; i < nq; ++i) ref->qpos[i] = (1 - a) * s.qpos[static_cast<size_t>(f) * nq + i] + a * s.qpos[static_cast<size_t>(f + 1) * nq + i];
       mju_normalize4(ref->qpos + 3);
       for (int i = 0; i < nv; ++i) ref->qvel[i] = (1 - a) * s.qvel[static_cast<size_t>(f) * nv + i] + a * s.qvel[static_cast<size_t>(f + 1) * nv + i];
-      for (int i = 0; i < nu; ++i) x->ctrl[i] = ref->qpos[7 + i] + servo.lead_s(i) * ref->qvel[6 + i];
+      for (int i = 0; i < nu; ++i) x->ctrl[i] = ref->qpos[7 + i] + servo->lead_s(i) * ref->qvel[6 + i] + (offset ? offset[i] : 0);
       mju_zero(x->qfrc_applied, nv);
       if (feed_forward) {
         const size_t H = nv - 6;
@@ -229,59 +238,180 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
       mju_zero(x->xfrc_applied, 6 * m->nbody);
       if (o.balance) balance_with_legs(ref.get(), x);
       if (o.assist) assist_whole_body(ref.get(), x);
+      if (k + 1 == substeps) last_before = inputs(x);
       mj_step(m, x);
-      ++steps;
     }
-  };
-  const auto start = std::chrono::steady_clock::now();
-  t.survived_frames = t.frames;
-  for (int f = 0; f + 1 < t.frames && t.failure.empty(); ++f) {
-    advance(d.get(), f);
-    const int g = f + 1;
-    t.assist_force_n[g] = o.assist ? mju_norm3(assist_force) : 0;
-    t.assist_moment_nm[g] = o.assist ? mju_norm3(assist_moment) : 0;
+  }
+
+  void shift_map(int g, double* map) {
+    std::fill(map, map + 6 * nu, 0.0);
     std::copy_n(&s.qpos[static_cast<size_t>(g) * nq], nq, ref->qpos);
     mj_kinematics(m, ref.get());
-    double err = 0;
+    mj_comPos(m, ref.get());  // mj_jac needs the dofs' motion axes (cdof) and subtree centres
+    const mjtNum* origin = ref->xpos + 3 * root;
+    for (size_t k = 0; k < c.sole_geom.size(); ++k) {
+      if (contacts && !contacts->in_contact(static_cast<int>(k), g)) continue;
+      std::vector<int> acts;
+      for (int i = 0; i < nu; ++i) if (servo->leg(i) == static_cast<int>(k)) acts.push_back(i);
+      if (acts.empty()) continue;
+      const int g_sole = c.sole_geom[k];
+      const mjtNum* p = ref->geom_xpos + 3 * g_sole;
+      mj_jac(m, ref.get(), jacp.data(), nullptr, p, m->geom_bodyid[g_sole]);
+      Eigen::MatrixXd j(3, acts.size());
+      for (size_t a = 0; a < acts.size(); ++a) {
+        const int dof = m->jnt_dofadr[m->actuator_trnid[2 * acts[a]]];
+        for (int r = 0; r < 3; ++r) j(r, a) = jacp[r * nv + dof];
+      }
+      // Damped least squares: a leg near full stretch should not answer with huge turns.
+      const Eigen::MatrixXd solve = j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).inverse();
+      const Eigen::Vector3d arm(p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]);
+      for (int col = 0; col < 6; ++col) {
+        Eigen::Vector3d e = Eigen::Vector3d::Zero();
+        e[col % 3] = 1;
+        // The foot, seen from the body, moves against the body's twist.
+        const Eigen::Vector3d foot_move = col < 3 ? Eigen::Vector3d(-e) : Eigen::Vector3d(-e.cross(arm));
+        const Eigen::VectorXd dq = solve * foot_move;
+        for (size_t a = 0; a < acts.size(); ++a) map[acts[a] * 6 + col] = dq[a];
+      }
+    }
+  }
+
+  // The state, flat, and with it what a step also reads (the inputs it leaves in mjData).
+  std::vector<double> state(const mjData* d) const {
+    std::vector<double> v{d->time};
+    v.insert(v.end(), d->qpos, d->qpos + nq);
+    v.insert(v.end(), d->qvel, d->qvel + nv);
+    v.insert(v.end(), d->act, d->act + m->na);
+    v.insert(v.end(), d->qacc_warmstart, d->qacc_warmstart + nv);
+    return v;
+  }
+  std::vector<double> inputs(const mjData* d) const {
+    std::vector<double> v = state(d);
+    v.insert(v.end(), d->ctrl, d->ctrl + nu);
+    v.insert(v.end(), d->qfrc_applied, d->qfrc_applied + nv);
+    v.insert(v.end(), d->xfrc_applied, d->xfrc_applied + 6 * m->nbody);
+    return v;
+  }
+  // Sets what `v` holds: the state, then the inputs when it has them.
+  void set(const std::vector<double>& v, mjData* d) const {
+    const double* p = v.data();
+    auto take = [&](mjtNum* to, int n) { std::copy_n(p, n, to), p += n; };
+    d->time = *p++;
+    take(d->qpos, nq), take(d->qvel, nv), take(d->act, m->na), take(d->qacc_warmstart, nv);
+    if (p == v.data() + v.size()) return;
+    take(d->ctrl, nu), take(d->qfrc_applied, nv), take(d->xfrc_applied, 6 * m->nbody);
+  }
+
+  FrameCheck check(const mjData* d, int g, uint8_t* sole_contact) {
+    FrameCheck out;
+    std::copy_n(&s.qpos[static_cast<size_t>(g) * nq], nq, ref->qpos);
+    mj_kinematics(m, ref.get());
     for (size_t j = 0; j < c.body_of_joint.size(); ++j) {
       const int b = c.body_of_joint[j];
       mjtNum diff[3];
       mju_sub3(diff, d->xpos + 3 * b, ref->xpos + 3 * b);
-      err += mju_norm3(diff) / c.body_of_joint.size();
+      out.tracking_error_m += mju_norm3(diff) / c.body_of_joint.size();
     }
-    t.tracking_error_m[g] = err;
-    for (int i = 0; i < d->ncon; ++i) {
+    for (int i = 0; i < d->ncon && sole_contact; ++i) {
       const int geom = c.on_floor(d->contact[i]);
       if (geom < 0 || c.foot_of_geom[geom] < 0) continue;
       mjtNum wrench[6];
-      mj_contactForce(m, d.get(), i, wrench);
-      if (wrench[0] > 0.02 * t.weight_n) t.sole_contact[static_cast<size_t>(g) * t.feet + c.foot_of_geom[geom]] = 1;
+      mj_contactForce(m, d, i, wrench);
+      if (wrench[0] > 0.02 * weight) sole_contact[c.foot_of_geom[geom]] = 1;
     }
     mjtNum diff[3], tilt[3];
     mju_sub3(diff, d->xpos + 3 * root, ref->xpos + 3 * root);
     orientation_error(ref->xquat + 4 * root, d->xquat + 4 * root, tilt);
-    t.root_error_m[g] = mju_norm3(diff);
-    t.tilt_rad[g] = mju_norm3(tilt);
-    if (o.assist) continue;
+    out.root_error_m = mju_norm3(diff);
+    out.tilt_rad = mju_norm3(tilt);
+    if (o.assist) return out;
     // Terminations: wandered off, tipped over, or a part other than a sole on the floor where the
     // reference has none there.
-    if (t.root_error_m[g] > o.max_root_error * leg) t.failure = "root drifted from the reference";
-    else if (t.tilt_rad[g] > o.max_tilt_rad) t.failure = "root tipped over";
-    for (int i = 0; i < d->ncon && t.failure.empty(); ++i) {
+    if (out.root_error_m > o.max_root_error * leg) out.failure = "root drifted from the reference";
+    else if (out.tilt_rad > o.max_tilt_rad) out.failure = "root tipped over";
+    for (int i = 0; i < d->ncon && out.failure.empty(); ++i) {
       const mjContact& con = d->contact[i];
       const int other = c.on_floor(con);
       if (other >= 0 && !of_foot[other] && con.dist < -0.005 && !kinematic.other_touch[g]) {
         const int j = std::find(c.body_of_joint.begin(), c.body_of_joint.end(), m->geom_bodyid[other]) - c.body_of_joint.begin();
-        t.failure = "body on the floor (" + (j < static_cast<int>(c.body_of_joint.size()) ? c.mjcf.bodies[j] : "?") + ")";
+        out.failure = "body on the floor (" + (j < static_cast<int>(c.body_of_joint.size()) ? c.mjcf.bodies[j] : "?") + ")";
       }
     }
-    if (!t.failure.empty()) t.survived_frames = g;
+    if (out.failure.empty() && d->warning[mjWARN_BADQACC].number > 0) out.failure = "the simulation went unstable";
+    return out;
+  }
+};
+
+Tracker::Tracker(const Creature& creature, const motion::Motion& motion, const TrackingOptions& options,
+                 const std::vector<double>* feed_forward, const motion::ContactLabels* contacts)
+    : impl_(std::make_unique<Impl>(creature, motion, options, feed_forward, contacts)) {}
+Tracker::~Tracker() = default;
+const mjModel* Tracker::model() const { return impl_->m; }
+int Tracker::frames() const { return impl_->s.frames; }
+int Tracker::feet() const { return static_cast<int>(impl_->c.sole_geom.size()); }
+double Tracker::weight_n() const { return impl_->weight; }
+double Tracker::leg_length_m() const { return impl_->leg; }
+const double* Tracker::reference_qpos(int g) const { return &impl_->s.qpos[static_cast<size_t>(g) * impl_->nq]; }
+const double* Tracker::reference_qvel(int g) const { return &impl_->s.qvel[static_cast<size_t>(g) * impl_->nv]; }
+DataPtr Tracker::start() {
+  impl_->last_before.clear();
+  DataPtr d(mj_makeData(impl_->m));
+  if (impl_->s.frames > 0) {
+    std::copy_n(reference_qpos(0), impl_->nq, d->qpos);
+    std::copy_n(reference_qvel(0), impl_->nv, d->qvel);
+  }
+  mj_forward(impl_->m, d.get());
+  return d;
+}
+RolloutPoint Tracker::save(const mjData* d) const { return {impl_->last_before, impl_->state(d)}; }
+void Tracker::resume(const RolloutPoint& point, mjData* d) const {
+  for (mjWarningStat& w : d->warning) w.number = 0;
+  // MuJoCo's derived quantities as the controller saw them: computed before the last step.
+  impl_->set(point.before.empty() ? point.after : point.before, d);
+  mj_forward(impl_->m, d);
+  impl_->set(point.after, d);
+}
+void Tracker::advance(mjData* d, int f, const double* target_offset_rad) { impl_->advance(d, f, target_offset_rad); }
+double Tracker::assist_force_n() const { return impl_->o.assist ? mju_norm3(impl_->assist_force) : 0; }
+double Tracker::assist_moment_nm() const { return impl_->o.assist ? mju_norm3(impl_->assist_moment) : 0; }
+FrameCheck Tracker::check(const mjData* d, int g, uint8_t* sole_contact) { return impl_->check(d, g, sole_contact); }
+void Tracker::body_shift_map(int g, double* map) { impl_->shift_map(g, map); }
+
+TrackingTrace track(const Creature& c, const motion::Motion& motion, const TrackingOptions& o,
+                    const std::vector<double>* feed_forward, const motion::ContactLabels* contacts) {
+  Tracker tracker(c, motion, o, feed_forward, contacts);
+  TrackingTrace t;
+  t.frames = tracker.frames();
+  t.weight_n = tracker.weight_n();
+  t.tracking_error_m.assign(t.frames, 0);
+  t.assist_force_n.assign(t.frames, 0);
+  t.root_error_m.assign(t.frames, 0);
+  t.tilt_rad.assign(t.frames, 0);
+  t.assist_moment_nm.assign(t.frames, 0);
+  t.feet = static_cast<int>(c.sole_geom.size());
+  t.sole_contact.assign(static_cast<size_t>(t.frames) * t.feet, 0);
+  t.survived_frames = t.frames;
+  if (t.frames < 2) return t;
+  DataPtr d = tracker.start();
+  const auto start = std::chrono::steady_clock::now();
+  int advanced = 0;
+  for (int f = 0; f + 1 < t.frames && t.failure.empty(); ++f, ++advanced) {
+    tracker.advance(d.get(), f);
+    const int g = f + 1;
+    t.assist_force_n[g] = tracker.assist_force_n();
+    t.assist_moment_nm[g] = tracker.assist_moment_nm();
+    const FrameCheck check = tracker.check(d.get(), g, &t.sole_contact[static_cast<size_t>(g) * t.feet]);
+    t.tracking_error_m[g] = check.tracking_error_m;
+    t.root_error_m[g] = check.root_error_m;
+    t.tilt_rad[g] = check.tilt_rad;
+    if (!check.failure.empty()) t.failure = check.failure, t.survived_frames = g;
   }
   if (d->warning[mjWARN_BADQACC].number > 0 && t.failure.empty()) {
     t.failure = "the simulation went unstable";
     t.survived_frames = std::min(t.survived_frames, t.frames - 1);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double steps = advanced * std::lround(motion.frame_time_s / tracker.model()->opt.timestep);
   t.steps_per_second = seconds > 0 ? steps / seconds : 0;
   return t;
 }

@@ -3,6 +3,7 @@
 // how much help the motion needs; without it, the rollout says whether the creature stays up.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,65 @@ struct TrackingTrace {
   int feet = 0;
   std::vector<uint8_t> sole_contact;      // [frame * feet + foot]: the sole pushes on the floor with over 2% of m·g
   double steps_per_second = 0;            // simulation speed of this rollout (wall clock)
+};
+
+// What one frame of a rollout looks like against the reference.
+struct FrameCheck {
+  double tracking_error_m = 0;  // mean distance of the bodies from the reference
+  double root_error_m = 0;
+  double tilt_rad = 0;
+  std::string failure;          // a termination rule it breaks ("" when none; never set with the assist)
+};
+
+// A moment of a rollout to carry on from exactly as if it had never stopped: the state, and the
+// inputs of the step that led to it (the controller reads what MuJoCo computed before that step:
+// contacts, positions). A whole mjData would be megabytes, mostly its stack.
+struct RolloutPoint {
+  std::vector<double> before;  // time, qpos, qvel, act, warm start, ctrl, qfrc_applied, xfrc_applied; empty at the start
+  std::vector<double> after;   // time, qpos, qvel, act, warm start
+};
+
+// The controller and its physics one frame at a time, so that a search can branch a rollout (save
+// and restore states, shift the servo targets). track() runs it once. Not thread-safe: it
+// schedules gains on its own copy of the model; give each thread a Tracker.
+class Tracker {
+ public:
+  // Arguments as for track(), which are kept by reference and must outlive the Tracker.
+  Tracker(const Creature& creature, const motion::Motion& motion, const TrackingOptions& options,
+          const std::vector<double>* feed_forward, const motion::ContactLabels* contacts);
+  ~Tracker();
+  Tracker(const Tracker&) = delete;
+  Tracker& operator=(const Tracker&) = delete;
+  const mjModel* model() const;
+  int frames() const;
+  int feet() const;
+  double weight_n() const;
+  double leg_length_m() const;  // the root's height in the first frame: the length scale
+  // A state on the reference at frame 0.
+  DataPtr start();
+  // Frame f → f + 1. `target_offset_rad` (one per actuator, may be null) shifts the servo targets.
+  void advance(mjData* d, int f, const double* target_offset_rad = nullptr);
+  // `d` just after this tracker's last advance() of it (or its start()), to resume later: what
+  // follows a resume is what would have followed then.
+  RolloutPoint save(const mjData* d) const;
+  void resume(const RolloutPoint& point, mjData* d) const;
+  // The assist's net force and moment in the last step (zero without the assist).
+  double assist_force_n() const;
+  double assist_moment_nm() const;
+  // `d` at frame g against the reference; `sole_contact` (feet entries, may be null) gets which
+  // soles push on the floor.
+  FrameCheck check(const mjData* d, int g, uint8_t* sole_contact = nullptr);
+  // How the servo targets of frame g change (map[actuator * 6 + k], radians per meter or radian)
+  // to move the body by a small twist (k: x, y, z, then turns about x, y, z through the root;
+  // world) while the feet on the floor stay where they are.
+  void body_shift_map(int g, double* map);
+  // The reference's state at frame g (qpos nq, qvel nv).
+  const double* reference_qpos(int g) const;
+  const double* reference_qvel(int g) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 // `feed_forward` (may be null): hinge torques per frame from inverse_dynamics, added to the PD.

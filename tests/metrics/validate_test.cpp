@@ -194,7 +194,9 @@ TEST(Plausibility, ReportsCarryEveryMetricAndTheSourceValues) {
   o.seconds = 6;
   o.froude = 0.15;
   const motion::Motion walk = models::generate_gait(human, o).motion;
-  const metrics::ClipAnalysis source = metrics::analyse_clip(walk, models::body_spec(human), human.roles(), {false});
+  metrics::AnalysisOptions no_sim;
+  no_sim.simulate = false;
+  const metrics::ClipAnalysis source = metrics::analyse_clip(walk, models::body_spec(human), human.roles(), no_sim);
   metrics::compare_with_source(a, source, s.creature.leg_length_m, human.leg_length_m);
   // Same Froude number, stride frequencies in the Froude ratio: both comparisons pass.
   EXPECT_EQ(verdict_of(a, "stride_frequency_ratio"), metrics::Verdict::Pass) << a.find("stride_frequency_ratio")->value;
