@@ -26,6 +26,7 @@ add_subdirectory(motion)
 add_subdirectory(models)
 add_subdirectory(sim)
 add_subdirectory(metrics)
+add_subdirectory(retarget)
 add_subdirectory(app)
 
 if(PUPPETRY_BUILD_TESTS)

@@ -34,3 +34,9 @@ target_link_libraries(metrics_tests PRIVATE puppetry::metrics puppetry::models n
 target_compile_definitions(metrics_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(metrics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+add_executable(retarget_tests retarget/topology_test.cpp)
+target_link_libraries(retarget_tests PRIVATE puppetry::retarget puppetry::models GTest::gtest_main)
+target_compile_definitions(retarget_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(retarget_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
