@@ -142,14 +142,7 @@ std::vector<Branch> keep_best(std::vector<Trial*> alive, int beam) {
 void trace_path(const Segment* path, int frames, int feet, SearchSummary& summary) {
   const int nu = summary.nu;
   TrackingTrace& t = summary.trace;
-  t.frames = frames;
-  t.feet = feet;
-  t.tracking_error_m.assign(frames, 0);
-  t.root_error_m.assign(frames, 0);
-  t.tilt_rad.assign(frames, 0);
-  t.assist_force_n.assign(frames, 0);
-  t.assist_moment_nm.assign(frames, 0);
-  t.sole_contact.assign(static_cast<size_t>(frames) * feet, 0);
+  t.reset(frames, feet);
   summary.target_offset_rad.assign(static_cast<size_t>(frames) * nu, 0);
   t.survived_frames = 0;
   for (const Segment* s = path; s; s = s->before.get()) {
@@ -243,7 +236,7 @@ SearchSummary search_tracking(const Creature& c, const motion::Motion& motion, c
   if (finished) t.survived_frames = frames;
   if (!finished && t.failure.empty()) t.failure = stopped ? "stopped" : "every trial fell";
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-  t.steps_per_second = summary.seconds > 0 ? frames_simulated * std::lround(motion.frame_time_s / m->opt.timestep) / summary.seconds : 0;
+  t.steps_per_second = summary.seconds > 0 ? static_cast<double>(frames_simulated) * trackers[0]->substeps() / summary.seconds : 0;
   return summary;
 }
 

@@ -238,7 +238,7 @@ struct Tracker::Impl {
       mju_zero(x->xfrc_applied, 6 * m->nbody);
       if (o.balance) balance_with_legs(ref.get(), x);
       if (o.assist) assist_whole_body(ref.get(), x);
-      if (k + 1 == substeps) last_before = inputs(x);
+      if (k + 1 == substeps) save_to(x, true, last_before);
       mj_step(m, x);
     }
   }
@@ -276,21 +276,19 @@ struct Tracker::Impl {
     }
   }
 
-  // The state, flat, and with it what a step also reads (the inputs it leaves in mjData).
-  std::vector<double> state(const mjData* d) const {
-    std::vector<double> v{d->time};
+  // The state, flat, into `v` (its storage reused: this runs every frame of every rollout), and
+  // with `inputs` also what a step reads besides (what the controller left in mjData).
+  void save_to(const mjData* d, bool inputs, std::vector<double>& v) const {
+    v.clear();
+    v.push_back(d->time);
     v.insert(v.end(), d->qpos, d->qpos + nq);
     v.insert(v.end(), d->qvel, d->qvel + nv);
     v.insert(v.end(), d->act, d->act + m->na);
     v.insert(v.end(), d->qacc_warmstart, d->qacc_warmstart + nv);
-    return v;
-  }
-  std::vector<double> inputs(const mjData* d) const {
-    std::vector<double> v = state(d);
+    if (!inputs) return;
     v.insert(v.end(), d->ctrl, d->ctrl + nu);
     v.insert(v.end(), d->qfrc_applied, d->qfrc_applied + nv);
     v.insert(v.end(), d->xfrc_applied, d->xfrc_applied + 6 * m->nbody);
-    return v;
   }
   // Sets what `v` holds: the state, then the inputs when it has them.
   void set(const std::vector<double>& v, mjData* d) const {
@@ -349,6 +347,7 @@ Tracker::~Tracker() = default;
 const mjModel* Tracker::model() const { return impl_->m; }
 int Tracker::frames() const { return impl_->s.frames; }
 int Tracker::feet() const { return static_cast<int>(impl_->c.sole_geom.size()); }
+int Tracker::substeps() const { return impl_->substeps; }
 double Tracker::weight_n() const { return impl_->weight; }
 double Tracker::leg_length_m() const { return impl_->leg; }
 const double* Tracker::reference_qpos(int g) const { return &impl_->s.qpos[static_cast<size_t>(g) * impl_->nq]; }
@@ -363,7 +362,11 @@ DataPtr Tracker::start() {
   mj_forward(impl_->m, d.get());
   return d;
 }
-RolloutPoint Tracker::save(const mjData* d) const { return {impl_->last_before, impl_->state(d)}; }
+RolloutPoint Tracker::save(const mjData* d) const {
+  RolloutPoint point{impl_->last_before, {}};
+  impl_->save_to(d, false, point.after);
+  return point;
+}
 void Tracker::resume(const RolloutPoint& point, mjData* d) const {
   for (mjWarningStat& w : d->warning) w.number = 0;
   // MuJoCo's derived quantities as the controller saw them: computed before the last step.
@@ -377,19 +380,19 @@ double Tracker::assist_moment_nm() const { return impl_->o.assist ? mju_norm3(im
 FrameCheck Tracker::check(const mjData* d, int g, uint8_t* sole_contact) { return impl_->check(d, g, sole_contact); }
 void Tracker::body_shift_map(int g, double* map) { impl_->shift_map(g, map); }
 
+void TrackingTrace::reset(int frame_count, int foot_count) {
+  frames = frame_count;
+  feet = foot_count;
+  for (std::vector<double>* v : {&tracking_error_m, &root_error_m, &tilt_rad, &assist_force_n, &assist_moment_nm}) v->assign(frames, 0);
+  sole_contact.assign(static_cast<size_t>(frames) * feet, 0);
+}
+
 TrackingTrace track(const Creature& c, const motion::Motion& motion, const TrackingOptions& o,
                     const std::vector<double>* feed_forward, const motion::ContactLabels* contacts) {
   Tracker tracker(c, motion, o, feed_forward, contacts);
   TrackingTrace t;
-  t.frames = tracker.frames();
+  t.reset(tracker.frames(), tracker.feet());
   t.weight_n = tracker.weight_n();
-  t.tracking_error_m.assign(t.frames, 0);
-  t.assist_force_n.assign(t.frames, 0);
-  t.root_error_m.assign(t.frames, 0);
-  t.tilt_rad.assign(t.frames, 0);
-  t.assist_moment_nm.assign(t.frames, 0);
-  t.feet = static_cast<int>(c.sole_geom.size());
-  t.sole_contact.assign(static_cast<size_t>(t.frames) * t.feet, 0);
   t.survived_frames = t.frames;
   if (t.frames < 2) return t;
   DataPtr d = tracker.start();
@@ -406,13 +409,13 @@ TrackingTrace track(const Creature& c, const motion::Motion& motion, const Track
     t.tilt_rad[g] = check.tilt_rad;
     if (!check.failure.empty()) t.failure = check.failure, t.survived_frames = g;
   }
+  // check() ends an unassisted rollout there; an assisted one runs on, and says so here.
   if (d->warning[mjWARN_BADQACC].number > 0 && t.failure.empty()) {
     t.failure = "the simulation went unstable";
     t.survived_frames = std::min(t.survived_frames, t.frames - 1);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double steps = advanced * std::lround(motion.frame_time_s / tracker.model()->opt.timestep);
-  t.steps_per_second = seconds > 0 ? steps / seconds : 0;
+  t.steps_per_second = seconds > 0 ? static_cast<double>(advanced) * tracker.substeps() / seconds : 0;
   return t;
 }
 

@@ -45,6 +45,8 @@ struct TrackingTrace {
   int feet = 0;
   std::vector<uint8_t> sole_contact;      // [frame * feet + foot]: the sole pushes on the floor with over 2% of m·g
   double steps_per_second = 0;            // simulation speed of this rollout (wall clock)
+  // Every per-frame trace at `frames` entries (soles: × feet), all zero.
+  void reset(int frames, int feet);
 };
 
 // What one frame of a rollout looks like against the reference.
@@ -77,6 +79,7 @@ class Tracker {
   const mjModel* model() const;
   int frames() const;
   int feet() const;
+  int substeps() const;  // physics steps per frame
   double weight_n() const;
   double leg_length_m() const;  // the root's height in the first frame: the length scale
   // A state on the reference at frame 0.

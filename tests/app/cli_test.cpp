@@ -301,7 +301,8 @@ TEST(CliValidateShared, SearchKeepsTheMannDogWalkingWherePlainTrackingFalls) {
   ASSERT_EQ(cut.status, 0) << cut.err;
   const Result r = run("validate " + clip + " --search -o " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("search"), std::string::npos) << "no progress shown";
+  EXPECT_NE(r.err.find(": search 6/450 frames"), std::string::npos) << "no progress shown: " << r.err;
+  EXPECT_NE(r.err.find("search kept it up 450/450 frames"), std::string::npos) << r.err;
   const std::string json = puppetry::motion::read_file(dir + "/report.json");
   EXPECT_LT(json_number(json, "plain_frames"), 400) << json;
   EXPECT_EQ(json_number(json, "unassisted_frames"), 450) << json;
