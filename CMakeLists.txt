@@ -12,6 +12,7 @@ endif()
 option(PUPPETRY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PUPPETRY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(PUPPETRY_SANITIZE "Build everything with AddressSanitizer + UBSan" OFF)
+option(PUPPETRY_BUILD_RETARGET "Build retarget/ and the autoencoder commands (libtorch)" ON)
 
 if(PUPPETRY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -21,12 +22,18 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(PUPPETRY_BUILD_RETARGET)
+  find_package(Torch REQUIRED)  # here, so its imported targets are seen by every folder
+  set(PUPPETRY_TORCH_DEPENDENCY "find_dependency(Torch)")
+endif()
 
 add_subdirectory(motion)
 add_subdirectory(models)
 add_subdirectory(sim)
 add_subdirectory(metrics)
-add_subdirectory(retarget)
+if(PUPPETRY_BUILD_RETARGET)
+  add_subdirectory(retarget)
+endif()
 add_subdirectory(app)
 
 if(PUPPETRY_BUILD_TESTS)

@@ -23,6 +23,15 @@ Runner add_pairs_command(CLI::App& app);
 Runner add_strip_command(CLI::App& app);
 Runner add_model_command(CLI::App& app);
 Runner add_validate_command(CLI::App& app);
+// The autoencoder commands run in their own binary, puppetry-ae (libtorch takes a second to load):
+// `puppetry` lists them in its help and hands their command lines over whole.
+Runner add_train_ae_command(CLI::App& app);
+Runner add_reconstruct_command(CLI::App& app);
+Runner add_eval_ae_command(CLI::App& app);
+void add_autoencoder_forwarders(CLI::App& app);
+bool is_autoencoder_command(const std::string& name);
+// Replaces this process by puppetry-ae with the same arguments; returns only on failure (status 1).
+int run_autoencoder_binary(int argc, char** argv);
 
 // Writes a stick-figure strip (SVG) of a canonical motion with its contact labels.
 void write_strip(const std::string& path, const motion::Motion& motion, const motion::Roles& roles, const std::string& title,

@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
   const Runner strip = add_strip_command(app);
   const Runner model = add_model_command(app);
   const Runner validate = add_validate_command(app);
+  add_autoencoder_forwarders(app);
+  // The autoencoder commands live in puppetry-ae beside this binary (libtorch loads slowly).
+  if (argc > 1 && is_autoencoder_command(argv[1])) return run_autoencoder_binary(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

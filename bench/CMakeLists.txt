@@ -8,3 +8,10 @@ target_link_libraries(bench_gait PRIVATE puppetry::models benchmark::benchmark)
 
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE puppetry::sim benchmark::benchmark)
+
+if(TARGET puppetry_retarget)
+  add_executable(bench_retarget bench_retarget.cpp)
+  target_link_libraries(bench_retarget PRIVATE puppetry::retarget benchmark::benchmark)
+  target_compile_options(bench_retarget PRIVATE -Wno-pedantic -Wno-unused-parameter)  # libtorch's headers
+  target_compile_definitions(bench_retarget PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -39,5 +39,10 @@ if [ -d "$data" ]; then
   "$puppetry" validate --batch "$data/mann-dog/bvh" -o "$out/validate_mann" 2>/dev/null
   echo "== the MANN walk tracked without help for its whole 17.6 s by the search (a few minutes on two cores)"
   "$puppetry" validate "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" --search -o "$out/validate_mann_walk_search"
+  echo "== the dog's autoencoder: 5 minutes of training on MANN (split by file), its test errors, a test clip decoded"
+  "$puppetry" train-ae --data "$data/mann-dog/bvh" --out "$out/mann_dog.pmodel" --minutes 5 --batch 32 --species mann-dog \
+    --json "$out/mann_dog_train.json"
+  "$puppetry" reconstruct --model "$out/mann_dog.pmodel" "$data/mann-dog/bvh/D1_010_KAN01_004.bvh" -o "$out/mann_dog_decoded.bvh"
+  "$puppetry" strip "$out/mann_dog_decoded.bvh" -o "$out/mann_dog_decoded.svg"
 fi
 echo "demo outputs in $out (open the .svg strips and report.html files in a browser)" >&2

@@ -12,9 +12,10 @@ cmake -S "$top/tests/install" -B "$top/build/install-check" -G Ninja -DCMAKE_PRE
 cmake --build "$top/build/install-check"
 "$top/build/install-check/install_check"
 
-echo "== tests under AddressSanitizer + UBSan" >&2
+# retarget/ is left out here: libtorch is not instrumented, and its headers under ASan double the build.
+echo "== tests under AddressSanitizer + UBSan (without retarget/)" >&2
 cmake -S "$top" -B "$top/build-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUPPETRY_SANITIZE=ON \
-  -DPUPPETRY_BUILD_BENCH=OFF
+  -DPUPPETRY_BUILD_BENCH=OFF -DPUPPETRY_BUILD_RETARGET=OFF
 cmake --build "$top/build-asan" --parallel "$(nproc)"
 (cd "$top/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --output-on-failure -j"$(nproc)")

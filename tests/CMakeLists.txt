@@ -35,8 +35,17 @@ target_compile_definitions(metrics_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CUR
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(metrics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
-add_executable(retarget_tests retarget/topology_test.cpp)
-target_link_libraries(retarget_tests PRIVATE puppetry::retarget puppetry::models GTest::gtest_main)
-target_compile_definitions(retarget_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(retarget_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+if(TARGET puppetry_retarget)
+  add_executable(retarget_tests retarget/topology_test.cpp retarget/features_test.cpp retarget/autoencoder_test.cpp)
+  target_compile_options(retarget_tests PRIVATE -Wno-pedantic -Wno-unused-parameter)  # libtorch's headers
+  target_link_libraries(retarget_tests PRIVATE puppetry::retarget puppetry::models GTest::gtest_main)
+  target_compile_definitions(retarget_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(retarget_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+  add_executable(cli_ae_tests app/cli_autoencoder_test.cpp)
+  target_link_libraries(cli_ae_tests PRIVATE puppetry::motion GTest::gtest_main)
+  target_compile_definitions(cli_ae_tests PRIVATE PUPPETRY_BIN="$<TARGET_FILE:puppetry>")
+  add_dependencies(cli_ae_tests puppetry puppetry-ae)
+  gtest_discover_tests(cli_ae_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")
+endif()

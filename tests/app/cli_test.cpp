@@ -10,36 +10,16 @@
 
 #include "../reference_fk.h"
 #include "../test_data.h"
+#include "cli.h"
 #include "motion/file_io.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-Result run(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / ("puppetry_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(PUPPETRY_BIN) + " " + args + " 2>" + err_file.string();
-  Result r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  std::ifstream e(err_file);
-  std::stringstream s;
-  s << e.rdbuf();
-  r.err = s.str();
-  fs::remove(err_file);
-  return r;
-}
-
-std::string tmp(const std::string& name) { return (fs::temp_directory_path() / ("puppetry_cli_" + name)).string(); }
+using puppetry::test::Result;
+using puppetry::test::run;
+using puppetry::test::tmp;
 
 // The JSON number after "key": in `text` (info --json output); enough for two fields.
 double json_number(const std::string& text, const std::string& key) {

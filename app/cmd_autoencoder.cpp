@@ -1,0 +1,328 @@
+// puppetry train-ae / reconstruct / eval-ae: a species' skeleton-aware autoencoder, trained,
+// applied to clips and measured.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "commands.h"
+#include "metrics/svg.h"
+#include "motion/bvh.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "retarget/evaluate.h"
+#include "retarget/training.h"
+
+namespace puppetry::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_interrupt(int) { g_stop.store(true); }
+
+// BVH files of the arguments: files as given, directories as their *.bvh sorted by name.
+std::vector<std::string> bvh_files(const std::vector<std::string>& inputs) {
+  std::vector<std::string> files;
+  for (const std::string& in : inputs) {
+    if (!fs::is_directory(in)) {
+      files.push_back(in);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& e : fs::directory_iterator(in))
+      if (e.is_regular_file() && e.path().extension() == ".bvh") found.push_back(e.path().string());
+    std::sort(found.begin(), found.end());
+    if (found.empty()) throw motion::Error(in + ": no .bvh files in the directory");
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+std::vector<int> parse_channels(const std::string& text) {
+  std::vector<int> out;
+  size_t at = 0;
+  while (at < text.size()) {
+    const size_t comma = text.find(',', at);
+    const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    try {
+      size_t used = 0;
+      out.push_back(std::stoi(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw motion::Error("--channels " + text + ": expected comma-separated integers such as 8,16,32,64");
+    }
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  return out;
+}
+
+std::string minutes_seconds(double s) {
+  const int total = static_cast<int>(std::lround(s));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%dm%02ds", total / 60, total % 60);
+  return buf;
+}
+
+// Training (and validation) loss per epoch on a log scale.
+std::string curve_svg(const std::vector<retarget::EpochLog>& curve, const std::string& title) {
+  const double left = 60, top = 30, w = 520, h = 260;
+  metrics::Svg svg(left + w + 20, top + h + 50);
+  svg.text(left, 18, title, 13);
+  if (curve.empty()) return svg.str();
+  double lo = 1e30, hi = 0;
+  for (const auto& e : curve)
+    for (double v : {e.train_loss, e.validation_loss})
+      if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double l0 = std::floor(std::log10(lo)), l1 = std::max(l0 + 1, std::ceil(std::log10(hi)));
+  const double epochs = curve.back().epoch;
+  auto px = [&](double epoch) { return left + w * (epoch / std::max(1.0, epochs)); };
+  auto py = [&](double v) { return top + h * (1 - (std::log10(v) - l0) / (l1 - l0)); };
+  svg.rect(left, top, w, h, "#f7f7f7");
+  for (double d = l0; d <= l1; ++d) {
+    svg.line(left, py(std::pow(10, d)), left + w, py(std::pow(10, d)), "#ddd");
+    svg.text(left - 6, py(std::pow(10, d)) + 4, "1e" + std::to_string(static_cast<int>(d)), 10, "end");
+  }
+  std::vector<std::pair<double, double>> train, validation;
+  for (const auto& e : curve) {
+    if (e.train_loss > 0) train.emplace_back(px(e.epoch), py(e.train_loss));
+    if (e.validation_loss > 0) validation.emplace_back(px(e.epoch), py(e.validation_loss));
+  }
+  svg.polyline(train, "#1f77b4", 1.5);
+  svg.polyline(validation, "#d62728", 1.5);
+  svg.text(left + w / 2, top + h + 34, "epoch (last " + std::to_string(curve.back().epoch) + ")", 11, "middle");
+  svg.text(left + 8, top + 16, "training loss", 11, "start", "#1f77b4");
+  svg.text(left + 8, top + 30, "validation loss", 11, "start", "#d62728");
+  return svg.str();
+}
+
+json error_json(const retarget::ReconstructionError& e) {
+  auto cm = [](double m) { return std::round(m * 1e4) / 100; };
+  auto pct = [&](double m) { return std::round(e.percent(m) * 100) / 100; };
+  return {{"frames", e.frames},
+          {"height_m", e.height_m},
+          {"mpjpe_cm", cm(e.mpjpe_m)},
+          {"mpjpe_percent_height", pct(e.mpjpe_m)},
+          {"mpjpe_world_cm", cm(e.mpjpe_world_m)},
+          {"mpjpe_world_percent_height", pct(e.mpjpe_world_m)},
+          {"effector_cm", cm(e.effector_m)},
+          {"effector_percent_height", pct(e.effector_m)},
+          {"effector_world_cm", cm(e.effector_world_m)},
+          {"effector_world_percent_height", pct(e.effector_world_m)}};
+}
+
+std::string error_line(const std::string& name, const retarget::ReconstructionError& e) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "%s: MPJPE %.2f cm (%.2f %% of height), world %.2f cm (%.2f %%); end effectors %.2f cm (%.2f %%), "
+                "world %.2f cm (%.2f %%); %d frames",
+                name.c_str(), e.mpjpe_m * 100, e.percent(e.mpjpe_m), e.mpjpe_world_m * 100, e.percent(e.mpjpe_world_m),
+                e.effector_m * 100, e.percent(e.effector_m), e.effector_world_m * 100, e.percent(e.effector_world_m), e.frames);
+  return buf;
+}
+
+struct TrainCommand {
+  std::vector<std::string> data;
+  std::string out, species, channels, curve, json_path;
+  std::vector<std::string> dropped;
+  FrameOptions frame;
+  retarget::TrainOptions train;
+  int window = 64, kernel = 15, threads = 0;
+  double fps = 30;
+  bool resume = false, no_mirror = false;
+};
+
+struct ReconstructCommand {
+  std::string model, input, output;
+  FrameOptions frame;
+};
+
+struct EvalCommand {
+  std::string model, json_path;
+  std::vector<std::string> inputs;
+  FrameOptions frame;
+};
+
+std::vector<retarget::TrainClip> load_clips(const retarget::AeModel& model, const std::vector<std::string>& files,
+                                            const FrameOptions& frame) {
+  std::vector<retarget::TrainClip> clips;
+  for (const std::string& f : files)
+    clips.push_back({fs::path(f).filename().string(), retarget::prepare_clip(model, load_canonical(f, frame), f)});
+  return clips;
+}
+
+int run_train(TrainCommand& o) {
+  torch::set_num_threads(o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const std::vector<std::string> files = bvh_files(o.data);
+  const motion::Motion reference = load_canonical(files[0], o.frame);
+  retarget::ModelSpec spec = retarget::spec_for(reference, o.species.empty() ? fs::path(files[0]).parent_path().filename().string() : o.species);
+  spec.dropped = o.dropped;
+  spec.fps = o.fps;
+  spec.window_frames = o.window;
+  spec.network.kernel = o.kernel;
+  if (!o.channels.empty()) spec.network.channels = parse_channels(o.channels);
+  torch::manual_seed(o.train.seed);
+  retarget::AeModel model = retarget::make_model(spec);
+  const std::vector<retarget::TrainClip> clips = load_clips(model, files, o.frame);
+  o.train.mirror = !o.no_mirror;
+  o.train.checkpoint_path = o.out + ".ckpt";
+  o.train.stop = &g_stop;
+  if (o.resume && !fs::exists(o.train.checkpoint_path))
+    throw motion::Error("--resume: no checkpoint " + o.train.checkpoint_path + " to resume from");
+
+  std::fprintf(stderr, "train-ae: %s, %d joints modelled (%s), %zu files, %d threads\n", spec.species.c_str(),
+               static_cast<int>(model.joints.size()), [&] {
+                 std::string s;
+                 for (int c : model.plan.joint_counts()) s += (s.empty() ? "" : "→") + std::to_string(c);
+                 return s;
+               }().c_str(), files.size(), torch::get_num_threads());
+  const bool tty = isatty(fileno(stderr));
+  double last_line = -1e9;
+  auto progress = [&](const retarget::TrainProgress& p) {
+    if (!tty && p.elapsed_s - last_line < 10) return;
+    last_line = p.elapsed_s;
+    const int width = 24;
+    const int filled = p.batches ? width * p.batch / p.batches : 0;
+    std::string bar(filled, '#');
+    bar.resize(width, '.');
+    char val[48] = "";
+    if (p.validation_loss > 0) std::snprintf(val, sizeof val, " val %.4g", p.validation_loss);
+    std::fprintf(stderr, "%sepoch %d/%s [%s] loss %.4g%s  %s elapsed, ETA %s%s", tty ? "\r" : "", p.epoch + 1,
+                 p.planned_epochs ? std::to_string(p.planned_epochs).c_str() : "?", bar.c_str(), p.loss, val,
+                 minutes_seconds(p.elapsed_s).c_str(), minutes_seconds(p.remaining_s).c_str(), tty ? "   " : "\n");
+  };
+  void (*previous)(int) = std::signal(SIGINT, on_interrupt);
+  const retarget::TrainSummary summary = retarget::train_autoencoder(model, clips, o.train, o.resume, progress);
+  std::signal(SIGINT, previous);
+  if (tty) std::fprintf(stderr, "\n");
+  if (summary.interrupted) {
+    std::fprintf(stderr, "train-ae: interrupted; the state is in %s: run the same command with --resume to go on\n",
+                 o.train.checkpoint_path.c_str());
+    return 130;
+  }
+  retarget::save_model(o.out, model);
+  std::error_code ignored;
+  fs::remove(o.train.checkpoint_path, ignored);
+  const std::string curve_path = o.curve.empty() ? o.out + ".curve.svg" : o.curve;
+  motion::write_file_atomic(curve_path, curve_svg(summary.curve, spec.species + " autoencoder: loss per epoch"));
+  std::fprintf(stderr, "train-ae: %d epochs, %lld steps in %s; best validation loss %.4g at epoch %d; wrote %s and %s\n",
+               model.record.epochs, model.record.steps, minutes_seconds(model.record.seconds).c_str(),
+               model.record.best_validation_loss, summary.best_epoch, o.out.c_str(), curve_path.c_str());
+  for (const auto& [name, e] : summary.test_files) std::printf("test %s\n", error_line(name, e).c_str());
+  std::printf("%s\n", error_line("test (all files)", summary.test).c_str());
+  if (!o.json_path.empty()) {
+    json j;
+    j["species"] = spec.species;
+    j["epochs"] = model.record.epochs;
+    j["steps"] = model.record.steps;
+    j["seconds"] = model.record.seconds;
+    j["best_epoch"] = summary.best_epoch;
+    j["train_windows"] = summary.train_windows;
+    j["files"] = {{"train", model.record.train_files}, {"validation", model.record.validation_files}, {"test", model.record.test_files}};
+    j["test"] = error_json(summary.test);
+    json curve = json::array();
+    for (const auto& e : summary.curve)
+      curve.push_back({{"epoch", e.epoch}, {"steps", e.steps}, {"train_loss", e.train_loss}, {"validation_loss", e.validation_loss},
+                       {"seconds", e.seconds}, {"learning_rate", e.learning_rate}});
+    j["curve"] = curve;
+    motion::write_file_atomic(o.json_path, j.dump(2) + "\n");
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_train_ae_command(CLI::App& app) {
+  auto o = std::make_shared<TrainCommand>();
+  CLI::App* cmd = app.add_subcommand("train-ae", "Train a species' skeleton-aware autoencoder on its BVH clips");
+  cmd->add_option("--data", o->data, "BVH files or directories of them (one skeleton)")->required();
+  cmd->add_option("--out", o->out, "Model file to write (.pmodel); OUT.ckpt holds the checkpoint meanwhile")->required();
+  cmd->add_option("--species", o->species, "Name of the species (default: the data folder's name)");
+  cmd->add_option("--epochs", o->train.epochs, "Epochs to train (0: as many as --minutes allow)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--minutes", o->train.minutes, "Wall-clock budget (0: none)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--batch", o->train.batch, "Windows per step")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--window", o->window, "Frames per training window")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--stride", o->train.stride_frames, "Frames between window starts")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", o->fps, "Frame rate every clip is resampled to")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--lr", o->train.learning_rate, "AdamW learning rate")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--weight-decay", o->train.weight_decay, "AdamW decoupled weight decay")->capture_default_str();
+  cmd->add_option("--root-weight", o->train.root_weight, "Weight of the root and travel term")->capture_default_str();
+  cmd->add_option("--fk-weight", o->train.fk_weight, "Weight of the FK joint-position term (0: off)")->capture_default_str();
+  cmd->add_option("--channels", o->channels, "Channels per joint at each level, e.g. 8,16,32,64 (default min(8·2^level, 64))");
+  cmd->add_option("--kernel", o->kernel, "Temporal kernel of the skeletal convolutions (odd)")->capture_default_str();
+  cmd->add_option("--drop", o->dropped, "Joints to leave out of the model, with their subtrees (fingers, toe tips)");
+  cmd->add_option("--seed", o->train.seed, "Seed of the split, initialisation and augmentation")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "CPU threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--curve", o->curve, "SVG of the loss per epoch (default OUT.curve.svg)");
+  cmd->add_option("--json", o->json_path, "Write the training summary and test errors as JSON");
+  cmd->add_flag("--resume", o->resume, "Go on from OUT.ckpt, left by an interrupted run of the same command");
+  cmd->add_flag("--no-mirror", o->no_mirror, "Do not augment by mirroring left and right");
+  o->frame.add_to(*cmd);
+  return [o]() { return run_train(*o); };
+}
+
+Runner add_reconstruct_command(CLI::App& app) {
+  auto o = std::make_shared<ReconstructCommand>();
+  CLI::App* cmd = app.add_subcommand("reconstruct", "Encode and decode a clip with a species' autoencoder");
+  cmd->add_option("--model", o->model, "Model file written by train-ae")->required();
+  cmd->add_option("input", o->input, "BVH file of the model's species")->required();
+  cmd->add_option("-o,--output", o->output, "Output BVH (metres, Y-up, at the model's frame rate)")->required();
+  o->frame.add_to(*cmd);
+  return [o]() {
+    const retarget::AeModel model = retarget::load_model(o->model);
+    const motion::Motion clip = retarget::prepare_clip(model, load_canonical(o->input, o->frame), o->input);
+    const motion::Motion decoded = retarget::reconstruct(model, clip);
+    motion::write_bvh(decoded, o->output);
+    std::printf("%s\n", error_line(o->input, retarget::reconstruction_error(model, clip, decoded)).c_str());
+    return kExitOk;
+  };
+}
+
+Runner add_eval_ae_command(CLI::App& app) {
+  auto o = std::make_shared<EvalCommand>();
+  CLI::App* cmd = app.add_subcommand("eval-ae", "Reconstruction errors of a species' autoencoder on clips");
+  cmd->add_option("--model", o->model, "Model file written by train-ae")->required();
+  cmd->add_option("inputs", o->inputs, "BVH files or directories of the model's species")->required();
+  cmd->add_option("--json", o->json_path, "Write the errors as JSON");
+  o->frame.add_to(*cmd);
+  return [o]() {
+    const retarget::AeModel model = retarget::load_model(o->model);
+    std::vector<retarget::ReconstructionError> errors;
+    json files = json::array();
+    for (const std::string& f : bvh_files(o->inputs)) {
+      const motion::Motion clip = retarget::prepare_clip(model, load_canonical(f, o->frame), f);
+      const retarget::ReconstructionError e = retarget::reconstruction_error(model, clip, retarget::reconstruct(model, clip));
+      const std::string name = fs::path(f).filename().string();
+      const auto& r = model.record;
+      const char* role = std::find(r.test_files.begin(), r.test_files.end(), name) != r.test_files.end() ? "test"
+                         : std::find(r.validation_files.begin(), r.validation_files.end(), name) != r.validation_files.end()
+                             ? "validation"
+                         : std::find(r.train_files.begin(), r.train_files.end(), name) != r.train_files.end() ? "train"
+                                                                                                               : "unseen";
+      std::printf("%s [%s]\n", error_line(f, e).c_str(), role);
+      json j = error_json(e);
+      j["file"] = f;
+      j["split"] = role;
+      files.push_back(j);
+      errors.push_back(e);
+    }
+    const retarget::ReconstructionError all = retarget::mean_error(errors);
+    std::printf("%s\n", error_line("all files", all).c_str());
+    if (!o->json_path.empty()) {
+      json j{{"model", o->model}, {"species", model.spec.species}, {"files", files}, {"all", error_json(all)}};
+      motion::write_file_atomic(o->json_path, j.dump(2) + "\n");
+    }
+    return kExitOk;
+  };
+}
+
+}  // namespace puppetry::app

@@ -1,0 +1,41 @@
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include "commands.h"
+
+namespace puppetry::app {
+
+namespace {
+const char* const kAutoencoderCommands[][2] = {
+    {"train-ae", "Train a species' skeleton-aware autoencoder on its BVH clips"},
+    {"reconstruct", "Encode and decode a clip with a species' autoencoder"},
+    {"eval-ae", "Reconstruction errors of a species' autoencoder on clips"},
+};
+}  // namespace
+
+void add_autoencoder_forwarders(CLI::App& app) {
+  for (const auto& c : kAutoencoderCommands) app.add_subcommand(c[0], std::string(c[1]) + " (see puppetry " + c[0] + " --help)");
+}
+
+bool is_autoencoder_command(const std::string& name) {
+  for (const auto& c : kAutoencoderCommands)
+    if (name == c[0]) return true;
+  return false;
+}
+
+int run_autoencoder_binary(int argc, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string helper = (ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) / "puppetry-ae";
+  std::vector<char*> args(argv, argv + argc);
+  args.push_back(nullptr);
+  ::execv(helper.c_str(), args.data());
+  std::fprintf(stderr, "puppetry: cannot run %s: %s\n", helper.c_str(), std::strerror(errno));
+  return kExitFailure;
+}
+
+}  // namespace puppetry::app

@@ -1,0 +1,111 @@
+#include "retarget/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "motion/edit.h"
+#include "motion/error.h"
+#include "motion/fk.h"
+#include "motion/normalise.h"
+#include "retarget/features.h"
+
+namespace puppetry::retarget {
+
+motion::Motion prepare_clip(const AeModel& model, const motion::Motion& canonical, const std::string& source) {
+  check_fits(model, canonical, source);
+  motion::Motion m = canonical;
+  const int jump = motion::leading_jump_frames(m);
+  if (jump > 0 && jump < m.frame_count()) m = motion::crop(m, jump, m.frame_count());
+  if (std::abs(m.fps() - model.spec.fps) > 1e-6) m = motion::resample(m, model.spec.fps);
+  if (m.frame_count() < 2) throw motion::Error(source + ": too short for the autoencoder (fewer than 2 frames)");
+  return m;
+}
+
+torch::Tensor reconstruct_features(const AeModel& model, const torch::Tensor& features, const torch::Tensor& offsets) {
+  torch::InferenceMode inference;
+  const int64_t frames = features.size(1), window = model.spec.window_frames, hop = std::max<int64_t>(1, window / 4);
+  torch::Tensor x = features;
+  if (frames < window) x = torch::cat({x, x.narrow(1, frames - 1, 1).expand({x.size(0), window - frames})}, 1);
+  const int64_t padded = x.size(1);
+  std::vector<int64_t> starts;
+  for (int64_t s = 0; s + window < padded; s += hop) starts.push_back(s);
+  starts.push_back(padded - window);
+  std::vector<torch::Tensor> windows;
+  for (int64_t s : starts) windows.push_back(x.narrow(1, s, window));
+  const torch::Tensor batch = model.net->normalise(torch::stack(windows));
+  const torch::Tensor bones = model.net->normalise_offsets(offsets.unsqueeze(0)).expand({batch.size(0), -1});
+  const torch::Tensor y = model.net->denormalise(model.net->forward(batch, bones));
+  // Overlap-add with a Hann window: a frame counts most from the windows it sits in the middle of.
+  const torch::Tensor weight = torch::sin(M_PI * (torch::arange(window, torch::kFloat) + 0.5) / window).pow(2);
+  torch::Tensor sum = torch::zeros({x.size(0), padded}), total = torch::zeros({padded});
+  for (size_t i = 0; i < starts.size(); ++i) {
+    sum.narrow(1, starts[i], window).add_(y[static_cast<int64_t>(i)] * weight);
+    total.narrow(0, starts[i], window).add_(weight);
+  }
+  return (sum / total).narrow(1, 0, frames);
+}
+
+motion::Motion reconstruct(const AeModel& model, const motion::Motion& prepared) {
+  const ClipFeatures clip = clip_features(prepared, model.joints, model.spec.heading);
+  const torch::Tensor decoded = reconstruct_features(model, clip.features, clip.offsets);
+  return motion_from_features(prepared.skeleton, model.joints, decoded, clip.start, clip.start_yaw_rad, prepared.frame_time_s);
+}
+
+ReconstructionError reconstruction_error(const AeModel& model, const motion::Motion& original, const motion::Motion& decoded) {
+  if (original.frame_count() != decoded.frame_count() || original.joint_count() != decoded.joint_count())
+    throw motion::Error("reconstruction error: the clips differ in frames or joints");
+  ReconstructionError e;
+  e.frames = original.frame_count();
+  e.height_m = body_height_m(original);
+  std::vector<int> effectors(model.plan.levels.back().joint.begin() + 1, model.plan.levels.back().joint.end());
+  const motion::Poses a = motion::forward_kinematics(original), b = motion::forward_kinematics(decoded);
+  double sums[2][2] = {{0, 0}, {0, 0}};  // [pose, world][joints, effectors]
+  for (int f = 0; f < e.frames; ++f) {
+    const motion::Quat ha = motion::conjugate(heading_of(a.rotation(f, 0), model.spec.heading));
+    const motion::Quat hb = motion::conjugate(heading_of(b.rotation(f, 0), model.spec.heading));
+    auto add = [&](int j, int which) {
+      const motion::Vec3 &pa = a.position(f, j), &pb = b.position(f, j);
+      sums[0][which] += (motion::rotate(ha, pa - a.position(f, 0)) - motion::rotate(hb, pb - b.position(f, 0))).norm();
+      sums[1][which] += (pa - pb).norm();
+    };
+    for (int j : model.joints) add(j, 0);
+    for (int j : effectors) add(j, 1);
+  }
+  const double joint_frames = static_cast<double>(e.frames) * model.joints.size();
+  const double effector_frames = std::max(1.0, static_cast<double>(e.frames) * effectors.size());
+  e.mpjpe_m = sums[0][0] / joint_frames, e.mpjpe_world_m = sums[1][0] / joint_frames;
+  e.effector_m = sums[0][1] / effector_frames, e.effector_world_m = sums[1][1] / effector_frames;
+  return e;
+}
+
+double body_height_m(const motion::Motion& motion) {
+  const motion::Poses poses = motion::forward_kinematics(motion);
+  std::vector<double> extent(poses.frames);
+  for (int f = 0; f < poses.frames; ++f) {
+    double lo = 1e30, hi = -1e30;
+    for (int p = 0; p < poses.points(); ++p) lo = std::min(lo, poses.position(f, p).y()), hi = std::max(hi, poses.position(f, p).y());
+    extent[f] = hi - lo;
+  }
+  if (extent.empty()) return 0;
+  std::nth_element(extent.begin(), extent.begin() + extent.size() / 2, extent.end());
+  return extent[extent.size() / 2];
+}
+
+ReconstructionError mean_error(const std::vector<ReconstructionError>& errors) {
+  ReconstructionError m;
+  double height = 0;
+  for (const ReconstructionError& e : errors) {
+    m.frames += e.frames;
+    height += e.height_m * e.frames;
+    m.mpjpe_m += e.mpjpe_m * e.frames;
+    m.mpjpe_world_m += e.mpjpe_world_m * e.frames;
+    m.effector_m += e.effector_m * e.frames;
+    m.effector_world_m += e.effector_world_m * e.frames;
+  }
+  if (m.frames == 0) return m;
+  const double n = m.frames;
+  m.height_m = height / n, m.mpjpe_m /= n, m.mpjpe_world_m /= n, m.effector_m /= n, m.effector_world_m /= n;
+  return m;
+}
+
+}  // namespace puppetry::retarget

@@ -1,0 +1,67 @@
+// A trained autoencoder with everything needed to use it: the species' skeleton, its pooling
+// plan, the network configuration, normalisation and weights, in one versioned, checksummed file.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "motion/motion.h"
+#include "retarget/autoencoder.h"
+#include "retarget/features.h"
+#include "retarget/topology.h"
+
+namespace puppetry::retarget {
+
+// What defines a model before training.
+struct ModelSpec {
+  std::string species;                  // a name for people ("dog", "cmu-human")
+  motion::Skeleton skeleton;            // names, parents and channels define the species; offsets are the reference's
+  std::vector<std::string> primal;      // the end effectors kept to the last level
+  std::vector<std::string> dropped;     // joints dropped before pooling (with their subtrees)
+  int neighbour_distance = 2;
+  HeadingFrame heading;                 // how the root's heading is read (heading_frame_of the reference)
+  NetworkConfig network;
+  double fps = 30;                      // every input is resampled to it
+  int window_frames = 64;
+};
+
+// How the model was trained, for the record (the file says where its numbers came from).
+struct TrainingRecord {
+  long long steps = 0;
+  int epochs = 0;
+  double seconds = 0;
+  unsigned long long seed = 0;
+  double best_validation_loss = 0;
+  std::vector<std::string> train_files, validation_files, test_files;
+};
+
+struct AeModel {
+  ModelSpec spec;
+  PoolingPlan plan;
+  std::vector<int> joints;  // the modelled (level-0) joints, as skeleton joints
+  Autoencoder net{nullptr};
+  TrainingRecord record;
+};
+
+// Builds the plan and a freshly initialised network (from torch's generator). Throws motion::Error.
+AeModel make_model(const ModelSpec& spec);
+
+// Extra state a training checkpoint carries beside the model.
+struct CheckpointState {
+  std::string json;                            // the trainer's own state, opaque here
+  std::map<std::string, torch::Tensor> tensors;
+};
+
+constexpr int kModelFileVersion = 1;
+
+// Writes atomically. The checkpoint state is optional.
+void save_model(const std::string& path, const AeModel& model, const CheckpointState* checkpoint = nullptr);
+// Throws motion::Error naming the file: not a model file, another version, a bad checksum
+// (corrupted or truncated), or contents that do not fit the network they describe.
+AeModel load_model(const std::string& path, CheckpointState* checkpoint = nullptr);
+
+// Throws motion::Error unless `motion` has the model's skeleton (joint names and parents), naming
+// `source` and the first difference.
+void check_fits(const AeModel& model, const motion::Motion& motion, const std::string& source);
+
+}  // namespace puppetry::retarget

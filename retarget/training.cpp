@@ -1,0 +1,460 @@
+#include "retarget/training.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "motion/edit.h"
+#include "motion/error.h"
+#include "motion/normalise.h"
+#include "retarget/features.h"
+
+namespace puppetry::retarget {
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+struct Split {
+  std::vector<int> train, validation, test;
+};
+
+Split split_files(int n, const TrainOptions& o) {
+  if (n < 3) throw motion::Error("train-ae: needs at least 3 files (training, validation and test are split by file)");
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::mt19937_64 rng(o.seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  const int test = std::max(1, static_cast<int>(std::lround(n * o.test_fraction)));
+  const int validation = std::max(1, static_cast<int>(std::lround(n * o.validation_fraction)));
+  if (test + validation >= n) throw motion::Error("train-ae: no file left for training after the validation and test split");
+  Split s;
+  s.test.assign(order.begin(), order.begin() + test);
+  s.validation.assign(order.begin() + test, order.begin() + test + validation);
+  s.train.assign(order.begin() + test + validation, order.end());
+  std::sort(s.train.begin(), s.train.end());
+  return s;
+}
+
+// A generator for one (epoch, batch) of training, so a resumed run draws exactly what the
+// uninterrupted one would have.
+std::mt19937_64 rng_for(unsigned long long seed, int epoch, int batch) {
+  std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32), static_cast<uint32_t>(epoch),
+                    static_cast<uint32_t>(batch + 1)};
+  return std::mt19937_64(seq);
+}
+
+struct ClipData {
+  torch::Tensor features, mirrored;  // [C, F]; mirrored undefined when the creature has no sides
+  torch::Tensor offsets;
+  int frames = 0;
+};
+
+struct Window {
+  int clip = 0, start = 0;
+};
+
+std::vector<Window> windows_of(const std::vector<ClipData>& clips, int window, int stride) {
+  std::vector<Window> out;
+  for (size_t c = 0; c < clips.size(); ++c)
+    for (int s = 0; s + window <= clips[c].frames; s += stride) out.push_back({static_cast<int>(c), s});
+  return out;
+}
+
+// AdamW (decoupled weight decay), with state that a checkpoint can carry.
+class AdamW {
+ public:
+  explicit AdamW(const torch::OrderedDict<std::string, torch::Tensor>& params) {
+    for (const auto& p : params) {
+      names_.push_back(p.key());
+      params_.push_back(p.value());
+      m_.push_back(torch::zeros_like(p.value()));
+      v_.push_back(torch::zeros_like(p.value()));
+    }
+  }
+  void zero_grad() {
+    for (auto& p : params_)
+      if (p.grad().defined()) p.grad().zero_();
+  }
+  void step(double lr, double weight_decay) {
+    torch::NoGradGuard no_grad;
+    ++steps_;
+    const double b1 = 0.9, b2 = 0.999, eps = 1e-8;
+    const double c1 = 1 - std::pow(b1, static_cast<double>(steps_)), c2 = 1 - std::pow(b2, static_cast<double>(steps_));
+    for (size_t i = 0; i < params_.size(); ++i) {
+      const torch::Tensor& g = params_[i].grad();
+      if (!g.defined()) continue;
+      params_[i].mul_(1 - lr * weight_decay);
+      m_[i].mul_(b1).add_(g, 1 - b1);
+      v_[i].mul_(b2).addcmul_(g, g, 1 - b2);
+      params_[i].addcdiv_(m_[i], (v_[i] / c2).sqrt_().add_(eps), -lr / c1);
+    }
+  }
+  void save(CheckpointState& s) const {
+    for (size_t i = 0; i < names_.size(); ++i) s.tensors["adam.m." + names_[i]] = m_[i], s.tensors["adam.v." + names_[i]] = v_[i];
+  }
+  void load(const CheckpointState& s, long long steps) {
+    torch::NoGradGuard no_grad;
+    for (size_t i = 0; i < names_.size(); ++i) {
+      m_[i].copy_(s.tensors.at("adam.m." + names_[i]));
+      v_[i].copy_(s.tensors.at("adam.v." + names_[i]));
+    }
+    steps_ = steps;
+  }
+  long long steps() const { return steps_; }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<torch::Tensor> params_, m_, v_;
+  long long steps_ = 0;
+};
+
+// Root-space joint positions [B, joints, 3, T] by forward kinematics from the rotations of dual
+// quaternions [B, joints, 8, T] (normalised here) and the bones [B, joints, 3]: what a decoded
+// clip's joints will be, since decoding keeps the rotations and the skeleton's bone lengths.
+torch::Tensor fk_positions(const torch::Tensor& dq, const torch::Tensor& bones, const std::vector<int>& parents) {
+  const torch::Tensor q = dq.narrow(2, 0, 4);
+  const torch::Tensor unit = q / q.norm(2, 2, true).clamp_min(1e-6);
+  std::vector<torch::Tensor> p(parents.size());
+  p[0] = torch::zeros({dq.size(0), 3, dq.size(3)}, dq.options());
+  for (size_t j = 1; j < parents.size(); ++j) {
+    const torch::Tensor r = unit.select(1, parents[j]);  // [B, 4, T]
+    const torch::Tensor w = r.select(1, 0), x = r.select(1, 1), y = r.select(1, 2), z = r.select(1, 3);
+    const torch::Tensor v = bones.select(1, static_cast<int64_t>(j)).unsqueeze(-1);  // [B, 3, 1]
+    const torch::Tensor vx = v.select(1, 0), vy = v.select(1, 1), vz = v.select(1, 2);
+    // v' = v + w t + u × t with t = 2 u × v (u the vector part).
+    const torch::Tensor tx = 2 * (y * vz - z * vy), ty = 2 * (z * vx - x * vz), tz = 2 * (x * vy - y * vx);
+    p[j] = p[parents[j]] + torch::stack({vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz),
+                                         vz + w * tz + (x * ty - y * tx)},
+                                        1);
+  }
+  return torch::stack(p, 1);
+}
+
+class Trainer {
+ public:
+  Trainer(AeModel& model, const std::vector<TrainClip>& clips, const TrainOptions& o)
+      : model_(model), clips_(clips), o_(o), adam_(model.net->named_parameters()) {
+    if (o.batch < 1 || o.stride_frames < 1) throw motion::Error("train-ae: batch and stride must be positive");
+    if (o.epochs < 0 || o.minutes < 0 || (o.epochs == 0 && o.minutes == 0))
+      throw motion::Error("train-ae: give a number of epochs or minutes");
+    if (!(o.learning_rate > 0) || o.weight_decay < 0 || o.root_weight < 0 || o.fk_weight < 0)
+      throw motion::Error("train-ae: learning rate must be positive and the weights not negative");
+    window_ = model.spec.window_frames;
+    const int nodes = static_cast<int>(model.joints.size()) + 1;
+    std::vector<int64_t> root_channels;
+    for (int node : {0, nodes - 1})
+      for (int c = 0; c < kDualQuatChannels; ++c) root_channels.push_back(static_cast<int64_t>(node) * kDualQuatChannels + c);
+    root_channels_ = torch::tensor(root_channels, torch::kLong);
+    parents_ = model.plan.levels[0].parents;
+    for (const TrainClip& c : clips) height_m_ += body_height_m(c.motion) / clips.size();
+  }
+
+  TrainSummary run(bool resume, const std::function<void(const TrainProgress&)>& progress) {
+    TrainSummary summary;
+    const Split split = split_files(static_cast<int>(clips_.size()), o_);
+    if (resume) restore(split, summary); else start(split);
+    summary.resumed = resume;
+    std::vector<Window> train = windows_of(train_, window_, o_.stride_frames);
+    const std::vector<Window> validation = windows_of(validation_, window_, o_.stride_frames);
+    if (train.empty()) throw motion::Error("train-ae: no training clip is as long as the window (" + std::to_string(window_) + " frames)");
+    summary.train_windows = static_cast<int>(train.size());
+    const int batch = std::min<int>(o_.batch, static_cast<int>(train.size()));
+    const int batches = static_cast<int>(train.size()) / batch;
+    const Clock::time_point began = Clock::now();
+    auto elapsed = [&] { return elapsed_before_ + std::chrono::duration<double>(Clock::now() - began).count(); };
+    Clock::time_point last_checkpoint = Clock::now();
+
+    while (!finished(elapsed()) && !stopped()) {
+      std::mt19937_64 order_rng = rng_for(o_.seed, epoch_, -1);
+      std::vector<Window> order = train;
+      std::shuffle(order.begin(), order.end(), order_rng);
+      const Clock::time_point epoch_began = Clock::now();
+      for (; batch_ < batches; ++batch_) {
+        if (stopped() || out_of_time(elapsed())) break;
+        std::mt19937_64 rng = rng_for(o_.seed, epoch_, batch_);
+        torch::Tensor x, offsets;
+        make_batch(train_, std::vector<Window>(order.begin() + batch_ * batch, order.begin() + (batch_ + 1) * batch), &rng, x, offsets);
+        adam_.zero_grad();
+        const torch::Tensor loss = loss_of(x, offsets);
+        loss.backward();
+        const double lr = learning_rate(batches);
+        adam_.step(lr, o_.weight_decay);
+        epoch_loss_ += loss.item<double>();
+        ++epoch_batches_;
+        if (progress) {
+          TrainProgress p{epoch_, planned_epochs_, batch_ + 1, batches, epoch_loss_ / epoch_batches_, last_validation_,
+                          elapsed(), 0};
+          p.remaining_s = remaining(elapsed(), batches, epoch_began);
+          progress(p);
+        }
+      }
+      if (batch_ < batches) break;  // stopped or out of time mid-epoch
+      EpochLog log{epoch_ + 1, adam_.steps(), epoch_loss_ / std::max(1, epoch_batches_), 0, elapsed(), learning_rate(batches)};
+      log.validation_loss = validation_loss(validation);
+      last_validation_ = log.validation_loss;
+      curve_.push_back(log);
+      if (best_epoch_ == 0 || log.validation_loss < best_validation_) keep_best(log);
+      if (o_.minutes > 0) plan_epochs(std::chrono::duration<double>(Clock::now() - epoch_began).count(), elapsed());
+      ++epoch_, batch_ = 0, epoch_loss_ = 0, epoch_batches_ = 0;
+      if (!o_.checkpoint_path.empty() && std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > 30) {
+        checkpoint(elapsed());
+        last_checkpoint = Clock::now();
+      }
+    }
+    summary.interrupted = stopped() && !finished(elapsed());  // a stop after the last epoch is no interruption
+    if (!o_.checkpoint_path.empty() && summary.interrupted) checkpoint(elapsed());
+    finish(summary, elapsed());
+    return summary;
+  }
+
+ private:
+  bool stopped() const { return o_.stop && o_.stop->load(); }
+  bool out_of_time(double elapsed_s) const { return o_.minutes > 0 && elapsed_s >= o_.minutes * 60; }
+  bool finished(double elapsed_s) const {
+    return out_of_time(elapsed_s) || (planned_epochs_ > 0 && epoch_ >= planned_epochs_);
+  }
+
+  // Cosine from the learning rate to its final fraction over the planned epochs (constant while
+  // a run by minutes has not yet timed its first epoch).
+  double learning_rate(int batches) const {
+    if (planned_epochs_ <= 0) return o_.learning_rate;
+    const double t = std::min(1.0, (epoch_ + static_cast<double>(batch_) / batches) / planned_epochs_);
+    const double low = o_.learning_rate * o_.final_learning_rate_fraction;
+    return low + (o_.learning_rate - low) * 0.5 * (1 + std::cos(M_PI * t));
+  }
+
+  // A run by minutes plans its epochs after each one from the time it took (the first is slow).
+  void plan_epochs(double epoch_s, double elapsed_s) {
+    const double left_s = std::max(0.0, o_.minutes * 60 - elapsed_s);
+    int planned = std::max(epoch_ + 2, epoch_ + 1 + static_cast<int>(left_s / std::max(epoch_s, 1e-3)));
+    if (o_.epochs > 0) planned = std::min(planned, o_.epochs);
+    planned_epochs_ = planned;
+  }
+
+  double remaining(double elapsed_s, int batches, Clock::time_point epoch_began) const {
+    if (o_.minutes > 0 && (planned_epochs_ == 0 || o_.epochs == 0)) return std::max(0.0, o_.minutes * 60 - elapsed_s);
+    const double per_batch = std::chrono::duration<double>(Clock::now() - epoch_began).count() / std::max(1, batch_ + 1);
+    const double left = static_cast<double>(planned_epochs_ - epoch_) * batches - (batch_ + 1);
+    double r = std::max(0.0, left * per_batch);
+    if (o_.minutes > 0) r = std::min(r, std::max(0.0, o_.minutes * 60 - elapsed_s));
+    return r;
+  }
+
+  ClipData data_of(const TrainClip& clip, bool with_mirror) const {
+    ClipData d;
+    const ClipFeatures f = clip_features(clip.motion, model_.joints, model_.spec.heading);
+    d.features = f.features, d.offsets = f.offsets, d.frames = f.frames();
+    if (with_mirror) d.mirrored = clip_features(motion::mirror(clip.motion, mirror_map_, lateral_axis_), model_.joints, model_.spec.heading).features;
+    return d;
+  }
+
+  void prepare(const Split& split) {
+    bool mirror = false;
+    if (o_.mirror) {
+      try {
+        mirror_map_ = motion::mirror_map_from_names(model_.spec.skeleton);
+        for (size_t j = 0; j < mirror_map_.size(); ++j) mirror = mirror || mirror_map_[j] != static_cast<int>(j);
+        if (mirror) lateral_axis_ = motion::lateral_axis(model_.spec.skeleton, mirror_map_);
+      } catch (const motion::Error&) {
+        mirror = false;  // no left/right partners to swap: the creature is trained unmirrored
+      }
+    }
+    for (int i : split.train) train_.push_back(data_of(clips_[i], mirror));
+    for (int i : split.validation) validation_.push_back(data_of(clips_[i], false));
+    auto names = [&](const std::vector<int>& ids) {
+      std::vector<std::string> out;
+      for (int i : ids) out.push_back(clips_[i].name);
+      return out;
+    };
+    model_.record.train_files = names(split.train);
+    model_.record.validation_files = names(split.validation);
+    model_.record.test_files = names(split.test);
+    test_ = split.test;
+  }
+
+  void start(const Split& split) {
+    prepare(split);
+    std::vector<torch::Tensor> frames, offsets;
+    for (const ClipData& c : train_) {
+      for (const torch::Tensor& f : {c.features, c.mirrored})
+        if (f.defined()) frames.push_back(f);
+      offsets.push_back(c.offsets);
+    }
+    torch::Tensor fm, fs, varying, om, os;
+    feature_stats(torch::cat(frames, 1), fm, fs, varying);
+    // Offsets are scaled by the mean bone length, not per channel: a handful of skeletons (CMU's
+    // subjects) gives deviations so small that an unseen subject's bones would be blown up.
+    channel_stats(torch::stack(offsets, 1), om, os);
+    os = torch::full_like(os, std::max(1e-3, om.abs().view({-1, 3}).norm(2, 1).mean().item<double>()));
+    model_.net->set_normalisation(fm, fs, om, os, varying);
+    planned_epochs_ = o_.minutes > 0 ? 0 : o_.epochs;
+    model_.record.seed = o_.seed;
+  }
+
+  void restore(const Split& split, TrainSummary& summary) {
+    if (o_.checkpoint_path.empty()) throw motion::Error("train-ae: --resume needs a checkpoint path");
+    CheckpointState state;
+    AeModel saved = load_model(o_.checkpoint_path, &state);
+    if (state.json.empty()) throw motion::Error(o_.checkpoint_path + ": a model, not a training checkpoint");
+    prepare(split);
+    if (saved.record.train_files != model_.record.train_files || saved.record.test_files != model_.record.test_files)
+      throw motion::Error(o_.checkpoint_path + ": the checkpoint was trained on other files; resume with the same data and seed");
+    {
+      torch::NoGradGuard no_grad;
+      auto into = model_.net->named_parameters(), from = saved.net->named_parameters();
+      for (const auto& p : from) into[p.key()].copy_(p.value());
+      auto into_b = model_.net->named_buffers(), from_b = saved.net->named_buffers();
+      for (const auto& b : from_b) into_b[b.key()].copy_(b.value());
+    }
+    model_.record.seed = saved.record.seed;
+    const json s = json::parse(state.json);
+    epoch_ = s.at("epoch"), batch_ = s.at("batch"), planned_epochs_ = s.at("planned_epochs");
+    epoch_loss_ = s.at("epoch_loss"), epoch_batches_ = s.at("epoch_batches");
+    best_epoch_ = s.at("best_epoch"), best_validation_ = s.at("best_validation");
+    last_validation_ = s.at("last_validation"), elapsed_before_ = s.at("elapsed_s");
+    for (const json& e : s.at("curve"))
+      curve_.push_back({e.at(0).get<int>(), e.at(1).get<long long>(), e.at(2).get<double>(), e.at(3).get<double>(),
+                        e.at(4).get<double>(), e.at(5).get<double>()});
+    adam_.load(state, s.at("steps").get<long long>());
+    for (const auto& [name, t] : state.tensors)
+      if (name.rfind("best.", 0) == 0) best_[name.substr(5)] = t;
+    summary.resumed = true;
+  }
+
+  void checkpoint(double elapsed_s) {
+    CheckpointState state;
+    json curve = json::array();
+    for (const EpochLog& e : curve_) curve.push_back({e.epoch, e.steps, e.train_loss, e.validation_loss, e.seconds, e.learning_rate});
+    state.json = json{{"epoch", epoch_}, {"batch", batch_}, {"planned_epochs", planned_epochs_},
+                      {"epoch_loss", epoch_loss_}, {"epoch_batches", epoch_batches_}, {"best_epoch", best_epoch_},
+                      {"best_validation", best_validation_}, {"last_validation", last_validation_},
+                      {"elapsed_s", elapsed_s}, {"steps", adam_.steps()}, {"curve", curve}}
+                     .dump();
+    adam_.save(state);
+    for (const auto& [name, t] : best_) state.tensors["best." + name] = t;
+    model_.record.steps = adam_.steps(), model_.record.epochs = epoch_, model_.record.seconds = elapsed_s;
+    save_model(o_.checkpoint_path, model_, &state);
+  }
+
+  void keep_best(const EpochLog& log) {
+    best_epoch_ = log.epoch, best_validation_ = log.validation_loss;
+    for (const auto& p : model_.net->named_parameters()) best_[p.key()] = p.value().detach().clone();
+  }
+
+  void finish(TrainSummary& summary, double elapsed_s) {
+    {
+      torch::NoGradGuard no_grad;
+      auto params = model_.net->named_parameters();
+      for (const auto& [name, t] : best_) params[name].copy_(t);
+    }
+    model_.record.steps = adam_.steps(), model_.record.epochs = epoch_, model_.record.seconds = elapsed_s;
+    model_.record.best_validation_loss = best_validation_;
+    summary.curve = curve_;
+    summary.best_epoch = best_epoch_;
+    if (summary.interrupted) return;
+    std::vector<ReconstructionError> errors;
+    for (int i : test_) {
+      const ReconstructionError e = reconstruction_error(model_, clips_[i].motion, reconstruct(model_, clips_[i].motion));
+      summary.test_files.emplace_back(clips_[i].name, e);
+      errors.push_back(e);
+    }
+    summary.test = mean_error(errors);
+  }
+
+  // Windows of `clips` as raw features [B, C, W] and offsets, jittered and mirrored when `rng` is
+  // given (training), as they are otherwise (validation). Turning needs no augmentation: the
+  // features are seen from the root's heading.
+  void make_batch(const std::vector<ClipData>& clips, const std::vector<Window>& windows, std::mt19937_64* rng,
+                  torch::Tensor& x, torch::Tensor& offsets) const {
+    std::vector<torch::Tensor> xs, os;
+    std::uniform_real_distribution<double> unit(0, 1);
+    for (const Window& w : windows) {
+      const ClipData& c = clips[w.clip];
+      int start = w.start;
+      const torch::Tensor* source = &c.features;
+      if (rng) {
+        start = std::min(c.frames - window_, start + static_cast<int>(unit(*rng) * o_.stride_frames));
+        if (c.mirrored.defined() && unit(*rng) < 0.5) source = &c.mirrored;
+      }
+      xs.push_back(source->narrow(1, start, window_));
+      os.push_back(c.offsets);
+    }
+    x = torch::stack(xs);
+    offsets = torch::stack(os);
+  }
+
+  torch::Tensor loss_of(const torch::Tensor& raw, const torch::Tensor& offsets) const {
+    const torch::Tensor target = model_.net->normalise(raw);
+    const torch::Tensor out = model_.net->forward(target, model_.net->normalise_offsets(offsets));
+    // Constant channels are left out: denormalise() replaces them by their constant.
+    const torch::Tensor w = model_.net->varying().view({1, -1, 1});
+    const torch::Tensor err = (out - target).pow(2) * w;
+    torch::Tensor loss = err.mean();
+    if (o_.root_weight > 0) loss = loss + o_.root_weight * err.index_select(1, root_channels_).mean();
+    if (o_.fk_weight > 0) {
+      const int64_t B = raw.size(0), T = raw.size(2);
+      const torch::Tensor bones = offsets.view({B, -1, 3});
+      auto positions = [&](const torch::Tensor& normalised) {
+        return fk_positions(model_.net->denormalise(normalised).view({B, -1, kDualQuatChannels, T}), bones, parents_);
+      };
+      loss = loss + o_.fk_weight * torch::mse_loss(positions(out), positions(target)) / (height_m_ * height_m_);
+    }
+    return loss;
+  }
+
+  double validation_loss(const std::vector<Window>& windows) const {
+    if (windows.empty()) return 0;
+    torch::NoGradGuard no_grad;
+    double sum = 0;
+    int count = 0;
+    for (size_t i = 0; i < windows.size(); i += o_.batch) {
+      const std::vector<Window> part(windows.begin() + i, windows.begin() + std::min(windows.size(), i + o_.batch));
+      torch::Tensor x, offsets;
+      make_batch(validation_, part, nullptr, x, offsets);
+      sum += loss_of(x, offsets).item<double>() * part.size();
+      count += static_cast<int>(part.size());
+    }
+    return sum / count;
+  }
+
+  AeModel& model_;
+  const std::vector<TrainClip>& clips_;
+  const TrainOptions& o_;
+  AdamW adam_;
+  int window_ = 64;
+  torch::Tensor root_channels_;
+  std::vector<int> parents_;  // of the modelled joints, as level-0 indices
+  double height_m_ = 0;
+  std::vector<int> mirror_map_;
+  int lateral_axis_ = 0;
+  std::vector<ClipData> train_, validation_;
+  std::vector<int> test_;
+  int epoch_ = 0, batch_ = 0, planned_epochs_ = 0, epoch_batches_ = 0, best_epoch_ = 0;
+  double epoch_loss_ = 0, best_validation_ = 0, last_validation_ = 0, elapsed_before_ = 0;
+  std::vector<EpochLog> curve_;
+  std::map<std::string, torch::Tensor> best_;
+};
+
+}  // namespace
+
+TrainSummary train_autoencoder(AeModel& model, const std::vector<TrainClip>& clips, const TrainOptions& options,
+                               bool resume, const std::function<void(const TrainProgress&)>& progress) {
+  Trainer trainer(model, clips, options);
+  return trainer.run(resume, progress);
+}
+
+ModelSpec spec_for(const motion::Motion& reference, const std::string& species) {
+  ModelSpec spec;
+  spec.species = species;
+  spec.skeleton = reference.skeleton;
+  spec.heading = heading_frame_of(reference);
+  const motion::Roles roles = motion::detect_roles(reference);
+  for (int j : primal_effectors(roles)) spec.primal.push_back(reference.skeleton.joints[j].name);
+  return spec;
+}
+
+}  // namespace puppetry::retarget

@@ -1,0 +1,274 @@
+// The skeleton-aware layers, the network, its model file and its training.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "../fixtures.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "retarget/evaluate.h"
+#include "retarget/features.h"
+#include "retarget/training.h"
+
+namespace puppetry {
+namespace {
+
+namespace fs = std::filesystem;
+
+motion::Motion dog_gait(const std::string& gait, double seconds, uint64_t seed = 1) {
+  models::GaitOptions o;
+  o.gait = gait;
+  o.seconds = seconds;
+  o.seed = seed;
+  o.fps = 30;
+  return models::generate_gait(models::load_creature("dog"), o).motion;
+}
+
+retarget::ModelSpec tiny_spec(const motion::Motion& reference) {
+  retarget::ModelSpec spec = retarget::spec_for(reference, "dog");
+  spec.network.channels = {8, 8, 12, 16};
+  spec.network.kernel = 5;
+  spec.window_frames = 32;
+  return spec;
+}
+
+std::string temp_path(const std::string& name) { return (fs::temp_directory_path() / ("puppetry_ae_" + name)).string(); }
+
+// A gradient of every parameter, flattened in registration order.
+torch::Tensor gradients(const torch::nn::Module& m) {
+  std::vector<torch::Tensor> g;
+  for (const auto& p : m.parameters()) g.push_back(p.grad().flatten());
+  return torch::cat(g);
+}
+
+TEST(SkeletalConv, MatchesTheMaskedDenseConvolutionInOutputsAndGradients) {
+  const motion::Motion walk = test::human_walk(1);
+  const retarget::PoolingPlan plan = retarget::pooling_plan(retarget::parents_of(walk.skeleton),
+                                                            retarget::primal_effectors(motion::detect_roles(walk)));
+  const retarget::LevelGraph graph = retarget::level_graph(plan.levels[0]);
+  for (int stride : {1, 2}) {
+    torch::manual_seed(3);
+    retarget::SkeletalConv conv(graph.neighbours, 4, 3, 5, stride);
+    ASSERT_GT(conv->blocks().size(), 1u) << "the test must cover several blocks";
+    const int64_t nodes = graph.joints + 1;
+    const torch::Tensor x = torch::randn({2, nodes * 4, 16}, torch::requires_grad());
+    const torch::Tensor bias = torch::randn({2, nodes * 3});
+    const torch::Tensor y = conv->forward(x, bias);
+    const torch::Tensor r = torch::randn_like(y);
+    (y * r).sum().backward();
+    const torch::Tensor gx = x.grad().clone(), gw = gradients(*conv);
+    x.grad().zero_();
+    for (auto& p : conv->parameters()) p.grad().zero_();
+
+    const torch::Tensor yd = retarget::masked_dense_conv(x, conv->dense_weight(), conv->dense_mask(), conv->bias(), stride) +
+                             bias.unsqueeze(-1);
+    (yd * r).sum().backward();
+    EXPECT_EQ(y.sizes(), yd.sizes());
+    EXPECT_LT((y - yd).abs().max().item<double>(), 1e-5) << "stride " << stride;
+    EXPECT_LT((gx - x.grad()).abs().max().item<double>(), 1e-5) << "stride " << stride;
+    EXPECT_LT((gw - gradients(*conv)).abs().max().item<double>(), 1e-4) << "stride " << stride;
+    // The sparse one does less work than the dense one, and no less than the useful work.
+    EXPECT_LT(conv->executed_macs_per_frame(), conv->dense_mask().numel() * 1);
+    EXPECT_GE(conv->executed_macs_per_frame(), conv->useful_macs_per_frame());
+  }
+}
+
+TEST(SkeletalConv, BlocksCoverEveryJointOnceAndHoldItsNeighbours) {
+  const std::vector<std::vector<int>> chain = {{0, 1}, {0, 1, 2}, {1, 2, 3}, {2, 3, 4}, {3, 4, 5}, {4, 5}};
+  const std::vector<retarget::ConvBlock> blocks = retarget::conv_blocks(chain, 2);
+  int next = 0;
+  for (const retarget::ConvBlock& b : blocks) {
+    EXPECT_EQ(b.first, next);
+    for (int j = b.first; j < b.first + b.count; ++j)
+      for (int n : chain[j]) EXPECT_TRUE(std::binary_search(b.inputs.begin(), b.inputs.end(), n));
+    next += b.count;
+  }
+  EXPECT_EQ(next, 6);
+  EXPECT_GT(blocks.size(), 1u);  // a chain is cheaper cut than dense
+}
+
+TEST(Autoencoder, LatentIsThePrimalSkeletonAtAnEighthOfTheFrames) {
+  const motion::Motion trot = dog_gait("trot", 2);
+  retarget::ModelSpec spec = retarget::spec_for(trot, "dog");
+  torch::manual_seed(1);
+  const retarget::AeModel m = retarget::make_model(spec);
+  ASSERT_EQ(m.plan.joint_counts(), (std::vector<int>{21, 12, 9, 7}));
+  EXPECT_EQ(m.spec.network.channels, (std::vector<int>{8, 16, 32, 64}));
+  const torch::Tensor x = torch::randn({3, (21 + 1) * 8, 64});
+  const torch::Tensor z = m.net->encode(m.net->primal_of(x));
+  EXPECT_EQ(z.sizes(), (std::vector<int64_t>{3, (7 + 1) * 64, 8}));
+  const torch::Tensor y = m.net->decode(z, torch::zeros({3, 22 * 3}));
+  EXPECT_EQ(y.sizes(), x.sizes());
+  EXPECT_THROW(m.net->encode(m.net->primal_of(torch::randn({1, 22 * 8, 60}))), motion::Error);
+}
+
+TEST(Autoencoder, RefusesImpossibleConfigurations) {
+  const motion::Motion trot = dog_gait("trot", 1);
+  retarget::ModelSpec spec = retarget::spec_for(trot, "dog");
+  spec.network.channels = {8, 16};
+  EXPECT_THROW(retarget::make_model(spec), motion::Error);
+  spec = retarget::spec_for(trot, "dog");
+  spec.network.kernel = 4;
+  EXPECT_THROW(retarget::make_model(spec), motion::Error);
+  spec = retarget::spec_for(trot, "dog");
+  spec.window_frames = 60;  // not a multiple of 8
+  EXPECT_THROW(retarget::make_model(spec), motion::Error);
+  spec = retarget::spec_for(trot, "dog");
+  spec.dropped = {"NoSuchJoint"};
+  EXPECT_THROW(retarget::make_model(spec), motion::Error);
+}
+
+class ModelFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    trot_ = dog_gait("trot", 2);
+    torch::manual_seed(5);
+    model_ = retarget::make_model(tiny_spec(trot_));
+    path_ = temp_path("model.pmodel");
+    retarget::save_model(path_, model_);
+  }
+  void TearDown() override { fs::remove(path_); }
+  void expect_refused(const std::string& contents, const std::string& words) {
+    motion::write_file_atomic(path_, contents);
+    try {
+      retarget::load_model(path_);
+      ADD_FAILURE() << "loaded a bad file; expected an error with '" << words << "'";
+    } catch (const motion::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path_), std::string::npos) << e.what();
+    }
+  }
+  motion::Motion trot_;
+  retarget::AeModel model_;
+  std::string path_;
+};
+
+TEST_F(ModelFile, SaveThenLoadGivesIdenticalOutputs) {
+  const retarget::AeModel loaded = retarget::load_model(path_);
+  const motion::Motion clip = retarget::prepare_clip(model_, trot_, "trot");
+  const retarget::ClipFeatures f = retarget::clip_features(clip, model_.joints, model_.spec.heading);
+  const torch::Tensor a = retarget::reconstruct_features(model_, f.features, f.offsets);
+  const torch::Tensor b = retarget::reconstruct_features(loaded, f.features, f.offsets);
+  EXPECT_TRUE(torch::equal(a, b));
+  EXPECT_EQ(loaded.spec.species, "dog");
+  EXPECT_EQ(loaded.plan.joint_counts(), model_.plan.joint_counts());
+}
+
+TEST_F(ModelFile, RefusesCorruptedTruncatedAndForeignFiles) {
+  const std::string good = motion::read_file(path_);
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x40;
+  expect_refused(flipped, "checksum");
+  expect_refused(good.substr(0, good.size() - 100), "checksum");
+  expect_refused("HIERARCHY\nROOT Hips\n", "not a Puppetry autoencoder model");
+  std::string future = good;
+  future[12] = 2;  // the version field follows the 12-byte magic
+  expect_refused(future, "version 2");
+}
+
+TEST_F(ModelFile, RefusesAClipOfAnotherSpecies) {
+  try {
+    retarget::prepare_clip(model_, test::human_walk(1), "walk.bvh");
+    FAIL() << "a human clip was taken by the dog model";
+  } catch (const motion::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("walk.bvh"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("another skeleton"), std::string::npos) << e.what();
+  }
+}
+
+// Built-in dog clips: several gaits, so the split by file has training, validation and test.
+std::vector<retarget::TrainClip> dog_clips(const retarget::AeModel& m) {
+  std::vector<retarget::TrainClip> clips;
+  const char* gaits[] = {"walk", "trot", "canter", "gallop", "walk", "trot"};
+  for (int i = 0; i < 6; ++i) {
+    const std::string name = std::string(gaits[i]) + std::to_string(i) + ".bvh";
+    clips.push_back({name, retarget::prepare_clip(m, dog_gait(gaits[i], 4, 1 + i), name)});
+  }
+  return clips;
+}
+
+retarget::TrainOptions tiny_options(int epochs) {
+  retarget::TrainOptions o;
+  o.epochs = epochs;
+  o.batch = 16;
+  o.stride_frames = 8;
+  o.learning_rate = 3e-3;
+  o.seed = 7;
+  return o;
+}
+
+TEST(Training, ATinyConfigurationLearnsTenfoldWithinMinutes) {
+  torch::set_num_threads(1);  // ctest runs cases side by side
+  const motion::Motion reference = dog_gait("trot", 2);
+  torch::manual_seed(1);
+  retarget::AeModel m = retarget::make_model(tiny_spec(reference));
+  const std::vector<retarget::TrainClip> clips = dog_clips(m);
+  const retarget::TrainSummary s = retarget::train_autoencoder(m, clips, tiny_options(60));
+  ASSERT_EQ(s.curve.size(), 60u);
+  const double first = s.curve.front().train_loss, last = s.curve.back().train_loss;
+  std::printf("tiny dog autoencoder: training loss %.4g → %.4g, validation %.4g, test MPJPE %.2f cm (%.2f %%)\n", first,
+              last, s.curve.back().validation_loss, s.test.mpjpe_m * 100, s.test.percent(s.test.mpjpe_m));
+  EXPECT_GT(first, 10 * last);
+  EXPECT_EQ(m.record.train_files.size() + m.record.validation_files.size() + m.record.test_files.size(), clips.size());
+  EXPECT_EQ(s.test_files.size(), m.record.test_files.size());
+  EXPECT_GT(s.test.frames, 0);
+}
+
+TEST(Training, TheSameSeedGivesIdenticalWeightsAndAResumeCarriesOnExactly) {
+  torch::set_num_threads(1);  // ctest runs cases side by side
+  const motion::Motion reference = dog_gait("trot", 2);
+  auto fresh = [&] {
+    torch::manual_seed(1);
+    return retarget::make_model(tiny_spec(reference));
+  };
+  auto weights = [](const retarget::AeModel& m) {
+    std::vector<torch::Tensor> w;
+    for (const auto& p : m.net->parameters()) w.push_back(p.detach().flatten());
+    return torch::cat(w);
+  };
+  retarget::AeModel a = fresh(), b = fresh();
+  const std::vector<retarget::TrainClip> clips = dog_clips(a);
+  retarget::train_autoencoder(a, clips, tiny_options(3));
+  retarget::train_autoencoder(b, clips, tiny_options(3));
+  EXPECT_TRUE(torch::equal(weights(a), weights(b)));
+
+  // Stop in the middle of epoch 2, then resume from the checkpoint.
+  retarget::AeModel c = fresh();
+  retarget::TrainOptions o = tiny_options(3);
+  o.checkpoint_path = temp_path("resume.ckpt");
+  std::atomic<bool> stop{false};
+  o.stop = &stop;
+  const retarget::TrainSummary first = retarget::train_autoencoder(c, clips, o, false, [&](const retarget::TrainProgress& p) {
+    if (p.epoch == 1 && p.batch == 2) stop = true;
+  });
+  EXPECT_TRUE(first.interrupted);
+  ASSERT_TRUE(fs::exists(o.checkpoint_path));
+  stop = false;
+  retarget::AeModel d = fresh();
+  const retarget::TrainSummary second = retarget::train_autoencoder(d, clips, o, true);
+  EXPECT_TRUE(second.resumed);
+  EXPECT_FALSE(second.interrupted);
+  EXPECT_EQ(second.curve.size(), 3u);
+  EXPECT_TRUE(torch::equal(weights(a), weights(d)));
+  fs::remove(o.checkpoint_path);
+}
+
+TEST(Training, RefusesTooFewFilesAndImpossibleOptions) {
+  const motion::Motion reference = dog_gait("trot", 2);
+  torch::manual_seed(1);
+  retarget::AeModel m = retarget::make_model(tiny_spec(reference));
+  std::vector<retarget::TrainClip> clips = dog_clips(m);
+  const std::vector<retarget::TrainClip> two(clips.begin(), clips.begin() + 2);
+  EXPECT_THROW(retarget::train_autoencoder(m, two, tiny_options(1)), motion::Error);
+  retarget::TrainOptions o = tiny_options(0);
+  EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);  // neither epochs nor minutes
+  o = tiny_options(1);
+  o.learning_rate = -1;
+  EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
+}
+
+}  // namespace
+}  // namespace puppetry
