@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "motion/motion.h"
 #include "motion/normalise.h"
@@ -15,6 +17,9 @@ constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
 
 // Registers a subcommand on `app`; the returned function runs it after parsing.
 using Runner = std::function<int()>;
+// Parses, runs the chosen subcommand and maps errors to exit codes: motion::Error (bad input) to
+// 2 with its message, anything else to 1, a parse error as CLI11 reports it.
+int run_cli(CLI::App& app, int argc, char** argv, const std::vector<std::pair<std::string, Runner>>& runners);
 Runner add_info_command(CLI::App& app);
 Runner add_convert_command(CLI::App& app);
 Runner add_creature_command(CLI::App& app);

@@ -156,7 +156,7 @@ class Trainer {
   TrainSummary run(bool resume, const std::function<void(const TrainProgress&)>& progress) {
     TrainSummary summary;
     const Split split = split_files(static_cast<int>(clips_.size()), o_);
-    if (resume) restore(split, summary); else start(split);
+    if (resume) restore(split); else start(split);
     summary.resumed = resume;
     std::vector<Window> train = windows_of(train_, window_, o_.stride_frames);
     const std::vector<Window> validation = windows_of(validation_, window_, o_.stride_frames);
@@ -295,7 +295,7 @@ class Trainer {
     model_.record.seed = o_.seed;
   }
 
-  void restore(const Split& split, TrainSummary& summary) {
+  void restore(const Split& split) {
     if (o_.checkpoint_path.empty()) throw motion::Error("train-ae: --resume needs a checkpoint path");
     CheckpointState state;
     AeModel saved = load_model(o_.checkpoint_path, &state);
@@ -322,7 +322,6 @@ class Trainer {
     adam_.load(state, s.at("steps").get<long long>());
     for (const auto& [name, t] : state.tensors)
       if (name.rfind("best.", 0) == 0) best_[name.substr(5)] = t;
-    summary.resumed = true;
   }
 
   void checkpoint(double elapsed_s) {
