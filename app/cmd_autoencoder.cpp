@@ -265,6 +265,9 @@ Runner add_train_ae_command(CLI::App& app) {
   cmd->add_option("--curve", o->curve, "SVG of the loss per epoch (default OUT.curve.svg)");
   cmd->add_option("--json", o->json_path, "Write the training summary and test errors as JSON");
   cmd->add_flag("--resume", o->resume, "Go on from OUT.ckpt, left by an interrupted run of the same command");
+  cmd->add_option("--validation", o->train.validation_files, "Files (by name) to hold out for choosing the epoch, instead of a random draw");
+  cmd->add_option("--test", o->train.test_files, "Files (by name) to hold out for the test report, instead of a random draw");
+  cmd->add_option("--speeds", o->train.speeds, "Time-warp augmentation: speed factors each training clip is also played at")->delimiter(',')->capture_default_str();
   cmd->add_flag("--no-mirror", o->no_mirror, "Do not augment by mirroring left and right");
   o->frame.add_to(*cmd);
   return [o]() { return run_train(*o); };

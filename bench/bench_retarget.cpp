@@ -79,15 +79,19 @@ void BM_Convolution(benchmark::State& state, const std::string& which, bool mask
   const int level = static_cast<int>(state.range(1));
   const retarget::SkeletalConv conv = convs[convs.size() / 2 + level];  // encoder convolutions come first
   const int batch = static_cast<int>(state.range(0));
-  const int64_t in = conv->dense_mask().size(1);
-  const torch::Tensor x = torch::randn({batch, in, 64 >> level}, torch::requires_grad());
+  const int64_t in = conv->dense_mask().size(1), frames = 64 >> level;
+  // A decoder convolution upsamples: its input has half the frames, and the reference is upsample + masked dense.
+  const torch::Tensor x = torch::randn({batch, in, conv->upsample() ? frames / 2 : frames}, torch::requires_grad());
   const torch::Tensor weight = conv->dense_weight().detach().requires_grad_(), mask = conv->dense_mask();
   for (auto _ : state) {
-    const torch::Tensor y = masked_dense ? retarget::masked_dense_conv(x, weight, mask, conv->bias(), 1) : conv->forward(x);
+    torch::Tensor y;
+    if (!masked_dense) y = conv->forward(x);
+    else if (conv->upsample()) y = retarget::masked_dense_upsampled_conv(x, weight, mask, conv->bias());
+    else y = retarget::masked_dense_conv(x, weight, mask, conv->bias(), 1);
     y.sum().backward();
   }
   state.counters["useful GMAC/s"] = benchmark::Counter(
-      3.0 * conv->useful_macs_per_frame() * (64 >> level) * batch * state.iterations() / 1e9, benchmark::Counter::kIsRate);
+      3.0 * conv->useful_macs_per_frame() * frames * batch * state.iterations() / 1e9, benchmark::Counter::kIsRate);
   const double useful = static_cast<double>(conv->useful_macs_per_frame());
   state.counters["executed/useful"] =
       (masked_dense ? mask.numel() / mask.sum().item<double>() : conv->executed_macs_per_frame() / useful);

@@ -92,7 +92,7 @@ AutoencoderImpl::AutoencoderImpl(const PoolingPlan& plan, NetworkConfig config) 
   }
   for (int l = 0; l < levels; ++l) {
     decoder_.push_back(register_module("decoder" + std::to_string(l),
-                                       SkeletalConv(graphs_[l].neighbours, ch[l + 1], ch[l], config_.kernel, 1)));
+                                       SkeletalConv(graphs_[l].neighbours, ch[l + 1], ch[l], config_.kernel, 1, l < downsamples_)));
   }
   const int64_t features = static_cast<int64_t>(graphs_[0].joints + 1) * kDualQuatChannels;
   const int64_t offsets = static_cast<int64_t>(graphs_[0].joints + 1) * kOffsetChannels;
@@ -153,7 +153,7 @@ torch::Tensor AutoencoderImpl::decode(const torch::Tensor& latent, const torch::
   }
   torch::Tensor x = latent;
   for (int l = levels - 1; l >= 0; --l) {
-    if (l < downsamples_) x = upsample2(x);
+    // Unpooled before the upsampling (which the convolution does): the two commute, and fewer frames are cheaper.
     x = joint_average(x, unpool_[l], config_.channels[l + 1]);
     x = decoder_[l]->forward(x, offset_bias_[l]->forward(statics[l]));
     if (l > 0) x = leaky(x);

@@ -32,6 +32,120 @@ torch::Tensor init_uniform(std::vector<int64_t> shape, double bound) {
   return (torch::rand(shape, torch::kFloat) * 2 - 1) * bound;
 }
 
+using torch::autograd::AutogradContext;
+using torch::autograd::variable_list;
+
+// An unpadded conv1d by oneDNN whatever the batch: libtorch sends a batch of one to its slow
+// im2col path, 3–10× slower here.
+torch::Tensor onednn_conv1d(const torch::Tensor& x, const torch::Tensor& weight, int64_t stride = 1, int64_t dilation = 1) {
+  return at::mkldnn_convolution(x.unsqueeze(2), weight.unsqueeze(2), c10::nullopt, {0, 0}, {1, stride}, {1, dilation}, 1)
+      .squeeze(2);
+}
+
+torch::Tensor gathered(const torch::Tensor& x, const torch::Tensor& channels) {
+  return channels.numel() == 0 ? x : x.index_select(1, channels);
+}
+
+// How a convolution's input is padded in time: zeros, or its end frames repeated.
+struct Padding {
+  int64_t left = 0, right = 0;
+  bool replicate = false;
+};
+
+torch::Tensor padded(const torch::Tensor& x, const Padding& pad) {
+  return pad.replicate ? torch::replication_pad1d(x, {pad.left, pad.right}) : torch::constant_pad_nd(x, {pad.left, pad.right});
+}
+
+// Gradient of a padded conv1d's input x (of `frames`), from the padded input xp. At stride 1, a
+// forward convolution of the output gradient with the flipped, transposed weights (made
+// contiguous: 1.7× faster) over x's own frames only; with replicated ends, the padding's share
+// comes back to the end frames through prefix and suffix sums of the taps, by a convolution of
+// just the first and last output frames. Strided, oneDNN's own backward, which needs no zeros.
+torch::Tensor input_gradient(const torch::Tensor& gy, const torch::Tensor& xp, const torch::Tensor& weight, int64_t stride,
+                             const Padding& pad, int64_t frames) {
+  if (stride > 1) {
+    if (pad.replicate) throw motion::Error("skeletal convolution: replicated padding needs stride 1");
+    return std::get<0>(torch::convolution_backward(gy, xp, weight, c10::nullopt, {stride}, {0}, {1}, false, {0}, 1,
+                                                   {true, false, false}))
+        .narrow(2, pad.left, frames);
+  }
+  const int64_t k = weight.size(2), outputs = gy.size(2);
+  torch::Tensor gx = onednn_conv1d(torch::constant_pad_nd(gy, {k - 1 - pad.left, k - 1 - pad.right}),
+                                   weight.transpose(0, 1).flip({2}).contiguous());
+  if (!pad.replicate) return gx;
+  // (A clip of fewer frames than the padding has fewer output frames to sum over.)
+  if (const int64_t n = std::min(pad.left, outputs); n > 0) {  // Σ over t < left of (taps d < left − t)ᵀ gy[t]
+    const torch::Tensor prefix = weight.cumsum(2).narrow(2, 0, pad.left).flip({2}).narrow(2, 0, n);
+    gx.narrow(2, 0, 1).add_(onednn_conv1d(gy.narrow(2, 0, n), prefix.transpose(0, 1).contiguous()));
+  }
+  if (const int64_t n = std::min(pad.right, outputs); n > 0) {  // Σ over the last `right` t of (taps d ≥ K − 1 − u)ᵀ gy[t]
+    const torch::Tensor suffix = weight.flip({2}).cumsum(2).flip({2}).narrow(2, k - pad.right, pad.right).flip({2});
+    gx.narrow(2, frames - 1, 1)
+        .add_(onednn_conv1d(gy.narrow(2, outputs - n, n), suffix.narrow(2, pad.right - n, n).transpose(0, 1).contiguous()));
+  }
+  return gx;
+}
+
+// Gradient of an unpadded conv1d's weights. Up to 32 output frames (or strided) it is fastest as
+// a forward convolution with batch and channels swapped (the output gradient as the kernel,
+// dilated by the stride); longer, oneDNN's own backward is.
+torch::Tensor weight_gradient(const torch::Tensor& gy, const torch::Tensor& x, int64_t kernel, int64_t stride) {
+  if (gy.size(2) > 32 && stride == 1)
+    return std::get<1>(torch::convolution_backward(gy, x, torch::empty({gy.size(1), x.size(1), kernel}), c10::nullopt,
+                                                   {stride}, {0}, {1}, false, {0}, 1, {false, true, false}));
+  const torch::Tensor g = onednn_conv1d(x.transpose(0, 1), gy.transpose(0, 1), 1, stride);  // [in, out, ≥ K]
+  return g.narrow(2, 0, kernel).transpose(0, 1).contiguous();
+}
+
+// The input padded, then one convolution per block over its gathered input channels (an empty
+// index: all of them), concatenated along the channels.
+class BlockConv : public torch::autograd::Function<BlockConv> {
+ public:
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, torch::TensorList weights,
+                               const std::vector<torch::Tensor>& gathers, int64_t stride, Padding pad) {
+    const torch::Tensor xp = padded(x, pad);
+    std::vector<torch::Tensor> parts;
+    for (size_t b = 0; b < weights.size(); ++b) parts.push_back(onednn_conv1d(gathered(xp, gathers[b]), weights[b], stride));
+    variable_list saved{xp};
+    saved.insert(saved.end(), weights.begin(), weights.end());
+    ctx->save_for_backward(saved);
+    ctx->saved_data["gathers"] = gathers;
+    ctx->saved_data["stride"] = stride;
+    ctx->saved_data["pad"] = std::vector<int64_t>{pad.left, pad.right, pad.replicate ? 1 : 0, x.size(1), x.size(2)};
+    return parts.size() == 1 ? parts[0] : torch::cat(parts, 1);
+  }
+
+  static variable_list backward(AutogradContext* ctx, variable_list grads) {
+    const variable_list saved = ctx->get_saved_variables();
+    const torch::Tensor& xp = saved[0];
+    const std::vector<torch::Tensor> gathers = ctx->saved_data["gathers"].toTensorVector();
+    const int64_t stride = ctx->saved_data["stride"].toInt();
+    const std::vector<int64_t> p = ctx->saved_data["pad"].toIntVector();
+    const Padding pad{p[0], p[1], p[2] != 0};
+    const int64_t channels = p[3], frames = p[4];
+    const torch::Tensor gy = grads[0].contiguous();
+    const size_t blocks = saved.size() - 1;
+    variable_list out(blocks + 4);
+    const bool need_x = ctx->needs_input_grad(0);
+    int64_t row = 0;
+    for (size_t b = 0; b < blocks; ++b) {
+      const torch::Tensor& w = saved[b + 1];
+      const torch::Tensor gyb = gy.narrow(1, row, w.size(0)), xb = gathered(xp, gathers[b]);
+      row += w.size(0);
+      out[b + 1] = weight_gradient(gyb, xb, w.size(2), stride);
+      if (!need_x) continue;
+      const torch::Tensor gxb = input_gradient(gyb, xb, w, stride, pad, frames);
+      if (gathers[b].numel() == 0 && blocks == 1) out[0] = gxb;
+      else {
+        if (!out[0].defined()) out[0] = torch::zeros({xp.size(0), channels, frames}, xp.options());
+        if (gathers[b].numel() == 0) out[0].add_(gxb);
+        else out[0].index_add_(1, gathers[b], gxb);
+      }
+    }
+    return out;
+  }
+};
+
 }  // namespace
 
 std::vector<ConvBlock> conv_blocks(const std::vector<std::vector<int>>& neighbours, int overhead_pairs) {
@@ -59,10 +173,13 @@ std::vector<ConvBlock> conv_blocks(const std::vector<std::vector<int>>& neighbou
 }
 
 SkeletalConvImpl::SkeletalConvImpl(std::vector<std::vector<int>> neighbours, int in_channels, int out_channels,
-                                   int kernel, int stride)
-    : neighbours_(std::move(neighbours)), in_(in_channels), out_(out_channels), kernel_(kernel), stride_(stride) {
+                                   int kernel, int stride, bool upsample)
+    : neighbours_(std::move(neighbours)), in_(in_channels), out_(out_channels), kernel_(kernel), stride_(stride),
+      upsample_(upsample) {
   if (in_ < 1 || out_ < 1 || kernel_ < 1 || kernel_ % 2 == 0 || stride_ < 1)
     throw motion::Error("skeletal convolution: channels, an odd kernel and the stride must be positive");
+  if (upsample_ && stride_ != 1) throw motion::Error("skeletal convolution: an upsampling layer has stride 1");
+  if (upsample_) make_fold();
   blocks_ = conv_blocks(neighbours_);
   const int joints = static_cast<int>(neighbours_.size());
   for (size_t b = 0; b < blocks_.size(); ++b) {
@@ -81,20 +198,75 @@ SkeletalConvImpl::SkeletalConvImpl(std::vector<std::vector<int>> neighbours, int
     }
     weights_.push_back(register_parameter("w" + std::to_string(b), weight));
     masks_.push_back(register_buffer("m" + std::to_string(b), mask));
-    input_channels_.push_back(inputs == joints ? torch::Tensor() : channel_indices(block.inputs, in_));
+    full_.push_back(mask.min().item<float>() > 0);
+    input_channels_.push_back(inputs == joints ? torch::empty({0}, torch::kLong) : channel_indices(block.inputs, in_));
   }
   bias_ = register_parameter("bias", init_uniform({joints * out_}, 1.0 / std::sqrt(static_cast<double>(in_ * kernel_))));
 }
 
-torch::Tensor SkeletalConvImpl::forward(const torch::Tensor& x, const torch::Tensor& joint_bias) const {
-  std::vector<torch::Tensor> parts;
-  parts.reserve(blocks_.size());
+// Output frame 2t + r of the upsampled convolution is Σ_k W[k] up[2t + r + k − p], and each
+// up[m] is 3/4 of its nearer input frame plus 1/4 of the next. So phase r's tap on input frame
+// t + d is the filter [¼ ¾ ¾ ¼] run along the kernel's taps at stride 2: fold_taps_ taps, the
+// first at d = −fold_left_. The kernel is zero-padded by fold_pad_ taps for the filter's reach.
+void SkeletalConvImpl::make_fold() {
+  const int p = kernel_ / 2;
+  int low = 0, high = 0;
+  for (int r = 0; r < 2; ++r)
+    for (int k = 0; k < kernel_; ++k) {
+      const int m = r + k - p, s = m >= 0 ? m / 2 : -((1 - m) / 2);  // floor(m / 2)
+      const int far = m - 2 * s == 0 ? s - 1 : s + 1;                  // the input frame with the ¼ share
+      low = std::min({low, s, far}), high = std::max({high, s, far});
+    }
+  fold_left_ = -low, fold_taps_ = high - low + 1;
+  fold_pad_ = std::max({0, 2 + 2 * fold_left_ - p, -2 * fold_left_ + p + 2 * fold_taps_ - kernel_ + 1});
+}
+
+std::vector<torch::Tensor> SkeletalConvImpl::block_weights() const {
+  std::vector<torch::Tensor> weights;
+  weights.reserve(blocks_.size());
   for (size_t b = 0; b < blocks_.size(); ++b) {
-    const torch::Tensor xb = input_channels_[b].defined() ? x.index_select(1, input_channels_[b]) : x;
-    parts.push_back(torch::conv1d(xb, weights_[b] * masks_[b], {}, stride_, kernel_ / 2));
+    const torch::Tensor w = full_[b] ? weights_[b] : weights_[b] * masks_[b];
+    if (!upsample_) {
+      weights.push_back(w);
+      continue;
+    }
+    // [out, in, K] → [out × 2 phases, in, taps], phases interleaved per output channel.
+    const torch::Tensor wp = torch::constant_pad_nd(w, {fold_pad_, fold_pad_});
+    const int64_t n = wp.size(2) - 3, first = -2 * fold_left_ + kernel_ / 2 + fold_pad_;
+    const torch::Tensor u = 0.25 * (wp.narrow(2, 0, n) + wp.narrow(2, 3, n)) + 0.75 * (wp.narrow(2, 1, n) + wp.narrow(2, 2, n));
+    auto phase = [&](int64_t start) { return u.slice(2, start, start + 2 * (fold_taps_ - 1) + 1, 2); };
+    weights.push_back(torch::stack({phase(first - 1), phase(first - 2)}, 1).reshape({2 * w.size(0), w.size(1), fold_taps_}));
   }
-  torch::Tensor y = parts.size() == 1 ? parts[0] : torch::cat(parts, 1);
-  torch::Tensor shift = joint_bias.defined() ? (joint_bias + bias_).unsqueeze(-1) : bias_.view({1, -1, 1});
+  return weights;
+}
+
+torch::Tensor SkeletalConvImpl::forward(const torch::Tensor& x, const torch::Tensor& joint_bias) const {
+  std::vector<torch::Tensor> fresh;
+  const std::vector<torch::Tensor>* weights = &fresh;
+  if (torch::GradMode::is_enabled()) {
+    fresh = block_weights();
+  } else {
+    // Without a graph, the masked (and folded) weights are reused until a parameter changes: at
+    // batch 1 making them cost more than the convolutions.
+    std::vector<int64_t> versions;
+    for (size_t b = 0; b < blocks_.size(); ++b) versions.push_back(weights_[b]._version()), versions.push_back(masks_[b]._version());
+    if (versions != cached_versions_ || cached_weights_.empty()) {
+      cached_weights_ = block_weights();
+      cached_versions_ = versions;
+    }
+    weights = &cached_weights_;
+  }
+  torch::Tensor y;
+  if (upsample_) {
+    const int64_t batch = x.size(0), frames = x.size(2);
+    const Padding ends{fold_left_, fold_taps_ - 1 - fold_left_, true};
+    y = BlockConv::apply(x, torch::TensorList(*weights), input_channels_, int64_t{1}, ends);
+    y = y.view({batch, -1, 2, frames}).transpose(2, 3).reshape({batch, -1, 2 * frames});
+  } else {
+    const int64_t p = kernel_ / 2;
+    y = BlockConv::apply(x, torch::TensorList(*weights), input_channels_, int64_t{stride_}, Padding{p, p, false});
+  }
+  const torch::Tensor shift = joint_bias.defined() ? (joint_bias + bias_).unsqueeze(-1) : bias_.view({1, -1, 1});
   return y + shift;
 }
 
@@ -124,7 +296,7 @@ torch::Tensor SkeletalConvImpl::dense_mask() const {
 long long SkeletalConvImpl::executed_macs_per_frame() const {
   long long pairs = 0;
   for (const ConvBlock& b : blocks_) pairs += static_cast<long long>(b.count) * static_cast<long long>(b.inputs.size());
-  return pairs * in_ * out_ * kernel_;
+  return pairs * in_ * out_ * (upsample_ ? fold_taps_ : kernel_);  // upsampling: two phases of `taps` per two frames
 }
 
 long long SkeletalConvImpl::useful_macs_per_frame() const {
@@ -136,6 +308,13 @@ long long SkeletalConvImpl::useful_macs_per_frame() const {
 torch::Tensor masked_dense_conv(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& mask,
                                 const torch::Tensor& bias, int stride) {
   return torch::conv1d(x, weight * mask, bias, stride, weight.size(2) / 2);
+}
+
+torch::Tensor masked_dense_upsampled_conv(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& mask,
+                                          const torch::Tensor& bias) {
+  const int64_t p = weight.size(2) / 2, margin = (p + 1) / 2, frames = x.size(2);
+  const torch::Tensor up = upsample2(torch::replication_pad1d(x, {margin, margin}));
+  return torch::conv1d(up.narrow(2, 2 * margin - p, 2 * frames + 2 * p), weight * mask, bias);
 }
 
 SkeletalLinearImpl::SkeletalLinearImpl(const std::vector<std::vector<int>>& neighbours, int in_channels,

@@ -52,7 +52,8 @@ struct CheckpointState {
   std::map<std::string, torch::Tensor> tensors;
 };
 
-constexpr int kModelFileVersion = 1;
+// 2: the decoder's upsampled signal continues its end frames (1 zero-padded it).
+constexpr int kModelFileVersion = 2;
 
 // Writes atomically. The checkpoint state is optional.
 void save_model(const std::string& path, const AeModel& model, const CheckpointState* checkpoint = nullptr);

@@ -22,19 +22,44 @@ struct Split {
   std::vector<int> train, validation, test;
 };
 
-Split split_files(int n, const TrainOptions& o) {
+int index_of_file(const std::vector<std::string>& names, const std::string& name) {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  throw motion::Error("train-ae: no clip named '" + name + "' to hold out (give the file's name as listed, e.g. 07_04.bvh)");
+}
+
+// Named files go where they are told; the sets not named are drawn at random from the rest.
+Split split_files(const std::vector<std::string>& names, const TrainOptions& o) {
+  const int n = static_cast<int>(names.size());
   if (n < 3) throw motion::Error("train-ae: needs at least 3 files (training, validation and test are split by file)");
-  std::vector<int> order(n);
-  for (int i = 0; i < n; ++i) order[i] = i;
+  Split s;
+  std::vector<int> role(n, 0);  // 0 free, 1 validation, 2 test
+  for (const auto& [files, value] : {std::pair{&o.validation_files, 1}, std::pair{&o.test_files, 2}})
+    for (const std::string& f : *files) {
+      const int i = index_of_file(names, f);
+      if (role[i] != 0) throw motion::Error("train-ae: '" + f + "' is named twice as held out");
+      role[i] = value;
+    }
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i)
+    if (role[i] == 0) order.push_back(i);
   std::mt19937_64 rng(o.seed);
   std::shuffle(order.begin(), order.end(), rng);
-  const int test = std::max(1, static_cast<int>(std::lround(n * o.test_fraction)));
-  const int validation = std::max(1, static_cast<int>(std::lround(n * o.validation_fraction)));
-  if (test + validation >= n) throw motion::Error("train-ae: no file left for training after the validation and test split");
-  Split s;
-  s.test.assign(order.begin(), order.begin() + test);
-  s.validation.assign(order.begin() + test, order.begin() + test + validation);
-  s.train.assign(order.begin() + test + validation, order.end());
+  size_t next = 0;
+  auto draw = [&](std::vector<int>& set, const std::vector<std::string>& named, double fraction, int value) {
+    if (!named.empty()) {
+      for (int i = 0; i < n; ++i)
+        if (role[i] == value) set.push_back(i);
+      return;
+    }
+    const size_t count = std::max(1, static_cast<int>(std::lround(n * fraction)));
+    for (; set.size() < count && next < order.size(); ++next) set.push_back(order[next]);
+  };
+  draw(s.test, o.test_files, o.test_fraction, 2);
+  draw(s.validation, o.validation_files, o.validation_fraction, 1);
+  s.train.assign(order.begin() + static_cast<long>(next), order.end());
+  if (s.train.empty() || s.validation.empty() || s.test.empty())
+    throw motion::Error("train-ae: no file left for training after the validation and test split");
   std::sort(s.train.begin(), s.train.end());
   return s;
 }
@@ -143,6 +168,9 @@ class Trainer {
       throw motion::Error("train-ae: give a number of epochs or minutes");
     if (!(o.learning_rate > 0) || o.weight_decay < 0 || o.root_weight < 0 || o.fk_weight < 0)
       throw motion::Error("train-ae: learning rate must be positive and the weights not negative");
+    if (o.speeds.empty()) throw motion::Error("train-ae: --speeds needs at least one factor (1 trains on the clips as they are)");
+    for (double s : o.speeds)
+      if (!(s >= 0.25 && s <= 4)) throw motion::Error("train-ae: --speeds: factor " + std::to_string(s) + " is outside 0.25..4");
     window_ = model.spec.window_frames;
     const int nodes = static_cast<int>(model.joints.size()) + 1;
     std::vector<int64_t> root_channels;
@@ -155,12 +183,13 @@ class Trainer {
 
   TrainSummary run(bool resume, const std::function<void(const TrainProgress&)>& progress) {
     TrainSummary summary;
-    const Split split = split_files(static_cast<int>(clips_.size()), o_);
+    std::vector<std::string> names;
+    for (const TrainClip& c : clips_) names.push_back(c.name);
+    const Split split = split_files(names, o_);
     if (resume) restore(split); else start(split);
     summary.resumed = resume;
     std::vector<Window> train = windows_of(train_, window_, o_.stride_frames);
     const std::vector<Window> validation = windows_of(validation_, window_, o_.stride_frames);
-    if (train.empty()) throw motion::Error("train-ae: no training clip is as long as the window (" + std::to_string(window_) + " frames)");
     summary.train_windows = static_cast<int>(train.size());
     const int batch = std::min<int>(o_.batch, static_cast<int>(train.size()));
     const int batches = static_cast<int>(train.size()) / batch;
@@ -244,12 +273,27 @@ class Trainer {
     return r;
   }
 
-  ClipData data_of(const TrainClip& clip, bool with_mirror) const {
+  // A clip shorter than the window holds its last frame to fill it, as reconstruct_features does:
+  // CMU's run and jog clips are 1.2–1.5 s, and would otherwise never be trained on.
+  ClipData data_of(const motion::Motion& clip, bool with_mirror) const {
+    auto filled = [&](const torch::Tensor& f) {
+      if (f.size(1) >= window_) return f;
+      return torch::cat({f, f.narrow(1, f.size(1) - 1, 1).expand({f.size(0), window_ - f.size(1)})}, 1);
+    };
     ClipData d;
-    const ClipFeatures f = clip_features(clip.motion, model_.joints, model_.spec.heading);
-    d.features = f.features, d.offsets = f.offsets, d.frames = f.frames();
-    if (with_mirror) d.mirrored = clip_features(motion::mirror(clip.motion, mirror_map_, lateral_axis_), model_.joints, model_.spec.heading).features;
+    const ClipFeatures f = clip_features(clip, model_.joints, model_.spec.heading);
+    d.features = filled(f.features), d.offsets = f.offsets, d.frames = static_cast<int>(d.features.size(1));
+    if (with_mirror)
+      d.mirrored = filled(clip_features(motion::mirror(clip, mirror_map_, lateral_axis_), model_.joints, model_.spec.heading).features);
     return d;
+  }
+
+  // The clip played `speed` times as fast, at the model's frame rate.
+  motion::Motion at_speed(const motion::Motion& clip, double speed) const {
+    if (speed == 1) return clip;
+    motion::Motion faster = clip;
+    faster.frame_time_s /= speed;
+    return motion::resample(faster, model_.spec.fps);
   }
 
   void prepare(const Split& split) {
@@ -263,8 +307,9 @@ class Trainer {
         mirror = false;  // no left/right partners to swap: the creature is trained unmirrored
       }
     }
-    for (int i : split.train) train_.push_back(data_of(clips_[i], mirror));
-    for (int i : split.validation) validation_.push_back(data_of(clips_[i], false));
+    for (int i : split.train)
+      for (double speed : o_.speeds) train_.push_back(data_of(at_speed(clips_[i].motion, speed), mirror));
+    for (int i : split.validation) validation_.push_back(data_of(clips_[i].motion, false));
     auto names = [&](const std::vector<int>& ids) {
       std::vector<std::string> out;
       for (int i : ids) out.push_back(clips_[i].name);

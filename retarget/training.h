@@ -28,6 +28,11 @@ struct TrainOptions {
   bool mirror = true;  // a turn about the up axis needs no augmentation: the features do not see it
   unsigned long long seed = 1;
   double validation_fraction = 0.15, test_fraction = 0.15;  // of the files, at least one each
+  // Files (by name) held out for validation or test instead of a random draw: a random split of a
+  // dozen files can hold out the only clips of a gait, which tests extrapolation, not encoding.
+  std::vector<std::string> validation_files, test_files;
+  // Time-warp augmentation: each training clip is also played at these speed factors (1 = as is).
+  std::vector<double> speeds = {1.0};
   std::string checkpoint_path;  // written atomically after every epoch and on a stop; "" for none
   const std::atomic<bool>* stop = nullptr;  // set (by a signal handler) to stop after the current step
 };

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "../fixtures.h"
+#include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "retarget/evaluate.h"
@@ -49,12 +50,14 @@ TEST(SkeletalConv, MatchesTheMaskedDenseConvolutionInOutputsAndGradients) {
   const retarget::PoolingPlan plan = retarget::pooling_plan(retarget::parents_of(walk.skeleton),
                                                             retarget::primal_effectors(motion::detect_roles(walk)));
   const retarget::LevelGraph graph = retarget::level_graph(plan.levels[0]);
-  for (int stride : {1, 2}) {
+  for (int stride : {1, 2, 0, -1}) {  // 0: the upsampling form; -1: it on a clip shorter than its padding
     torch::manual_seed(3);
-    retarget::SkeletalConv conv(graph.neighbours, 4, 3, 5, stride);
+    const bool upsample = stride <= 0;
+    retarget::SkeletalConv conv(graph.neighbours, 4, 3, upsample ? 7 : 5, upsample ? 1 : stride, upsample);
     ASSERT_GT(conv->blocks().size(), 1u) << "the test must cover several blocks";
     const int64_t nodes = graph.joints + 1;
-    const torch::Tensor x = torch::randn({2, nodes * 4, 16}, torch::requires_grad());
+    // 40 frames: both ways of the weight gradient (up to 32 output frames, and more) are covered.
+    const torch::Tensor x = torch::randn({2, nodes * 4, stride < 0 ? 2 : 40}, torch::requires_grad());
     const torch::Tensor bias = torch::randn({2, nodes * 3});
     const torch::Tensor y = conv->forward(x, bias);
     const torch::Tensor r = torch::randn_like(y);
@@ -63,8 +66,10 @@ TEST(SkeletalConv, MatchesTheMaskedDenseConvolutionInOutputsAndGradients) {
     x.grad().zero_();
     for (auto& p : conv->parameters()) p.grad().zero_();
 
-    const torch::Tensor yd = retarget::masked_dense_conv(x, conv->dense_weight(), conv->dense_mask(), conv->bias(), stride) +
-                             bias.unsqueeze(-1);
+    const torch::Tensor yd =
+        (upsample ? retarget::masked_dense_upsampled_conv(x, conv->dense_weight(), conv->dense_mask(), conv->bias())
+                  : retarget::masked_dense_conv(x, conv->dense_weight(), conv->dense_mask(), conv->bias(), stride)) +
+        bias.unsqueeze(-1);
     (yd * r).sum().backward();
     EXPECT_EQ(y.sizes(), yd.sizes());
     EXPECT_LT((y - yd).abs().max().item<double>(), 1e-5) << "stride " << stride;
@@ -72,7 +77,9 @@ TEST(SkeletalConv, MatchesTheMaskedDenseConvolutionInOutputsAndGradients) {
     EXPECT_LT((gw - gradients(*conv)).abs().max().item<double>(), 1e-4) << "stride " << stride;
     // The sparse one does less work than the dense one, and no less than the useful work.
     EXPECT_LT(conv->executed_macs_per_frame(), conv->dense_mask().numel() * 1);
-    EXPECT_GE(conv->executed_macs_per_frame(), conv->useful_macs_per_frame());
+    // Polyphase, the upsampling form runs fewer than the masked dense one's non-zero multiply-adds.
+    if (upsample) EXPECT_LT(conv->executed_macs_per_frame(), conv->useful_macs_per_frame());
+    else EXPECT_GE(conv->executed_macs_per_frame(), conv->useful_macs_per_frame());
   }
 }
 
@@ -165,8 +172,8 @@ TEST_F(ModelFile, RefusesCorruptedTruncatedAndForeignFiles) {
   expect_refused(good.substr(0, good.size() - 100), "checksum");
   expect_refused("HIERARCHY\nROOT Hips\n", "not a Puppetry autoencoder model");
   std::string future = good;
-  future[12] = 2;  // the version field follows the 12-byte magic
-  expect_refused(future, "version 2");
+  future[12] = static_cast<char>(retarget::kModelFileVersion + 1);  // the version field follows the 12-byte magic
+  expect_refused(future, "version " + std::to_string(retarget::kModelFileVersion + 1));
 }
 
 TEST_F(ModelFile, RefusesAClipOfAnotherSpecies) {
@@ -267,6 +274,44 @@ TEST(Training, RefusesTooFewFilesAndImpossibleOptions) {
   EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);  // neither epochs nor minutes
   o = tiny_options(1);
   o.learning_rate = -1;
+  EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
+}
+
+TEST(Training, NamedFilesAreHeldOutAndSpeedsAndShortClipsAddWindows) {
+  torch::set_num_threads(1);
+  const motion::Motion reference = dog_gait("trot", 2);
+  torch::manual_seed(1);
+  retarget::AeModel m = retarget::make_model(tiny_spec(reference));
+  std::vector<retarget::TrainClip> clips = dog_clips(m);
+  retarget::TrainOptions o = tiny_options(1);
+  o.test_files = {"gallop3.bvh"};
+  o.validation_files = {"walk0.bvh", "trot5.bvh"};
+  const retarget::TrainSummary plain = retarget::train_autoencoder(m, clips, o);
+  EXPECT_EQ(m.record.test_files, (std::vector<std::string>{"gallop3.bvh"}));
+  EXPECT_EQ(m.record.validation_files, (std::vector<std::string>{"walk0.bvh", "trot5.bvh"}));
+  EXPECT_EQ(m.record.train_files, (std::vector<std::string>{"trot1.bvh", "canter2.bvh", "walk4.bvh"}));
+
+  // Played at 0.5× a clip has twice the frames, at 2× half: more windows than the clips alone.
+  o.speeds = {0.5, 1, 2};
+  torch::manual_seed(1);
+  retarget::AeModel warped = retarget::make_model(tiny_spec(reference));
+  const retarget::TrainSummary s = retarget::train_autoencoder(warped, clips, o);
+  EXPECT_GT(s.train_windows, 3 * plain.train_windows / 2);
+
+  // A clip shorter than the window still gives one window.
+  std::vector<retarget::TrainClip> shorter = clips;
+  for (int i : {1, 2, 4}) shorter[i].motion = motion::crop(shorter[i].motion, 0, m.spec.window_frames / 2);
+  o.speeds = {1};
+  torch::manual_seed(1);
+  retarget::AeModel cut = retarget::make_model(tiny_spec(reference));
+  EXPECT_EQ(retarget::train_autoencoder(cut, shorter, o).train_windows, 3);
+
+  o.test_files = {"no-such-clip.bvh"};
+  EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
+  o.test_files = {"walk0.bvh"};  // named twice
+  EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
+  o.test_files = {};
+  o.speeds = {0};
   EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
 }
 
