@@ -24,8 +24,7 @@ motion::Motion prepare_clip(const AeModel& model, const motion::Motion& canonica
 torch::Tensor reconstruct_features(const AeModel& model, const torch::Tensor& features, const torch::Tensor& offsets) {
   torch::InferenceMode inference;
   const int64_t frames = features.size(1), window = model.spec.window_frames, hop = std::max<int64_t>(1, window / 4);
-  torch::Tensor x = features;
-  if (frames < window) x = torch::cat({x, x.narrow(1, frames - 1, 1).expand({x.size(0), window - frames})}, 1);
+  const torch::Tensor x = hold_last_frame(features, window);
   const int64_t padded = x.size(1);
   std::vector<int64_t> starts;
   for (int64_t s = 0; s + window < padded; s += hop) starts.push_back(s);

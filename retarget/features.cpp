@@ -166,4 +166,10 @@ void feature_stats(const torch::Tensor& frames, torch::Tensor& mean, torch::Tens
   varying = moving.to(torch::kFloat);
 }
 
+torch::Tensor hold_last_frame(const torch::Tensor& features, int64_t frames) {
+  const int64_t have = features.size(1);
+  if (have >= frames) return features;
+  return torch::cat({features, features.narrow(1, have - 1, 1).expand({features.size(0), frames - have})}, 1);
+}
+
 }  // namespace puppetry::retarget

@@ -61,4 +61,8 @@ void channel_stats(const torch::Tensor& frames, torch::Tensor& mean, torch::Tens
 // or the other horizontal step for the travel.
 void feature_stats(const torch::Tensor& frames, torch::Tensor& mean, torch::Tensor& std, torch::Tensor& varying);
 
+// Features [C, F] extended to at least `frames` by holding the last frame (a clip shorter than a
+// window, in training and in reconstruction alike).
+torch::Tensor hold_last_frame(const torch::Tensor& features, int64_t frames);
+
 }  // namespace puppetry::retarget

@@ -89,12 +89,12 @@ torch::Tensor input_gradient(const torch::Tensor& gy, const torch::Tensor& xp, c
 // Gradient of an unpadded conv1d's weights. Up to 32 output frames (or strided) it is fastest as
 // a forward convolution with batch and channels swapped (the output gradient as the kernel,
 // dilated by the stride); longer, oneDNN's own backward is.
-torch::Tensor weight_gradient(const torch::Tensor& gy, const torch::Tensor& x, int64_t kernel, int64_t stride) {
+torch::Tensor weight_gradient(const torch::Tensor& gy, const torch::Tensor& x, const torch::Tensor& weight, int64_t stride) {
   if (gy.size(2) > 32 && stride == 1)
-    return std::get<1>(torch::convolution_backward(gy, x, torch::empty({gy.size(1), x.size(1), kernel}), c10::nullopt,
-                                                   {stride}, {0}, {1}, false, {0}, 1, {false, true, false}));
+    return std::get<1>(torch::convolution_backward(gy, x, weight, c10::nullopt, {stride}, {0}, {1}, false, {0}, 1,
+                                                   {false, true, false}));
   const torch::Tensor g = onednn_conv1d(x.transpose(0, 1), gy.transpose(0, 1), 1, stride);  // [in, out, ≥ K]
-  return g.narrow(2, 0, kernel).transpose(0, 1).contiguous();
+  return g.narrow(2, 0, weight.size(2)).transpose(0, 1).contiguous();
 }
 
 // The input padded, then one convolution per block over its gathered input channels (an empty
@@ -132,7 +132,7 @@ class BlockConv : public torch::autograd::Function<BlockConv> {
       const torch::Tensor& w = saved[b + 1];
       const torch::Tensor gyb = gy.narrow(1, row, w.size(0)), xb = gathered(xp, gathers[b]);
       row += w.size(0);
-      out[b + 1] = weight_gradient(gyb, xb, w.size(2), stride);
+      out[b + 1] = weight_gradient(gyb, xb, w, stride);
       if (!need_x) continue;
       const torch::Tensor gxb = input_gradient(gyb, xb, w, stride, pad, frames);
       if (gathers[b].numel() == 0 && blocks == 1) out[0] = gxb;

@@ -276,15 +276,11 @@ class Trainer {
   // A clip shorter than the window holds its last frame to fill it, as reconstruct_features does:
   // CMU's run and jog clips are 1.2–1.5 s, and would otherwise never be trained on.
   ClipData data_of(const motion::Motion& clip, bool with_mirror) const {
-    auto filled = [&](const torch::Tensor& f) {
-      if (f.size(1) >= window_) return f;
-      return torch::cat({f, f.narrow(1, f.size(1) - 1, 1).expand({f.size(0), window_ - f.size(1)})}, 1);
-    };
     ClipData d;
     const ClipFeatures f = clip_features(clip, model_.joints, model_.spec.heading);
-    d.features = filled(f.features), d.offsets = f.offsets, d.frames = static_cast<int>(d.features.size(1));
+    d.features = hold_last_frame(f.features, window_), d.offsets = f.offsets, d.frames = static_cast<int>(d.features.size(1));
     if (with_mirror)
-      d.mirrored = filled(clip_features(motion::mirror(clip, mirror_map_, lateral_axis_), model_.joints, model_.spec.heading).features);
+      d.mirrored = hold_last_frame(clip_features(motion::mirror(clip, mirror_map_, lateral_axis_), model_.joints, model_.spec.heading).features, window_);
     return d;
   }
 
