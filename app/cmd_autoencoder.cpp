@@ -9,13 +9,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "commands.h"
 #include "metrics/svg.h"
 #include "motion/bvh.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "retarget/cpu.h"
 #include "retarget/evaluate.h"
 #include "retarget/training.h"
 
@@ -161,7 +161,7 @@ std::vector<retarget::TrainClip> load_clips(const retarget::AeModel& model, cons
 }
 
 int run_train(TrainCommand& o) {
-  torch::set_num_threads(o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  retarget::set_cpu_threads(o.threads);
   const std::vector<std::string> files = bvh_files(o.data);
   const motion::Motion reference = load_canonical(files[0], o.frame);
   retarget::ModelSpec spec = retarget::spec_for(reference, o.species.empty() ? fs::path(files[0]).parent_path().filename().string() : o.species);
@@ -267,6 +267,7 @@ Runner add_train_ae_command(CLI::App& app) {
   cmd->add_flag("--resume", o->resume, "Go on from OUT.ckpt, left by an interrupted run of the same command");
   cmd->add_option("--validation", o->train.validation_files, "Files (by name) to hold out for choosing the epoch, instead of a random draw");
   cmd->add_option("--test", o->train.test_files, "Files (by name) to hold out for the test report, instead of a random draw");
+  cmd->add_option("--input-noise", o->train.input_noise, "Denoising: Gaussian noise (in deviations) on the encoder's input while training")->capture_default_str();
   cmd->add_option("--speeds", o->train.speeds, "Time-warp augmentation: speed factors each training clip is also played at")->delimiter(',')->capture_default_str();
   cmd->add_flag("--no-mirror", o->no_mirror, "Do not augment by mirroring left and right");
   o->frame.add_to(*cmd);
@@ -281,6 +282,7 @@ Runner add_reconstruct_command(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Output BVH (metres, Y-up, at the model's frame rate)")->required();
   o->frame.add_to(*cmd);
   return [o]() {
+    retarget::set_cpu_threads(0);
     const retarget::AeModel model = retarget::load_model(o->model);
     const motion::Motion clip = retarget::prepare_clip(model, load_canonical(o->input, o->frame), o->input);
     const motion::Motion decoded = retarget::reconstruct(model, clip);
@@ -298,6 +300,7 @@ Runner add_eval_ae_command(CLI::App& app) {
   cmd->add_option("--json", o->json_path, "Write the errors as JSON");
   o->frame.add_to(*cmd);
   return [o]() {
+    retarget::set_cpu_threads(0);
     const retarget::AeModel model = retarget::load_model(o->model);
     std::vector<retarget::ReconstructionError> errors;
     json files = json::array();

@@ -9,6 +9,8 @@
 
 #include "motion/bvh.h"
 #include "motion/normalise.h"
+#include "retarget/adamw.h"
+#include "retarget/cpu.h"
 #include "retarget/model.h"
 #include "retarget/training.h"
 
@@ -33,7 +35,7 @@ retarget::AeModel model_for(const std::string& which) {
 
 void set_threads() {
   const char* env = std::getenv("PUPPETRY_THREADS");
-  torch::set_num_threads(env && *env ? std::atoi(env) : 2);
+  retarget::set_cpu_threads(env && *env ? std::atoi(env) : 2);
 }
 
 torch::Tensor random_features(const retarget::AeModel& m, int batch, int frames) {
@@ -44,19 +46,19 @@ torch::Tensor zero_offsets(const retarget::AeModel& m, int batch) {
   return torch::zeros({batch, static_cast<int64_t>(m.joints.size() + 1) * 3});
 }
 
-// One step as train-ae takes it: forward, MSE + root term, backward, AdamW update.
+// One step as train-ae takes it: forward, MSE + root term, backward, its AdamW update.
 void BM_TrainStep(benchmark::State& state, const std::string& which) {
   set_threads();
   retarget::AeModel m = model_for(which);
   const int batch = static_cast<int>(state.range(0));
   const torch::Tensor x = random_features(m, batch, 64), offsets = zero_offsets(m, batch);
-  torch::optim::AdamW adam(m.net->parameters(), torch::optim::AdamWOptions(1e-3));
+  retarget::AdamW adam(m.net->named_parameters());
   for (auto _ : state) {
     adam.zero_grad();
     const torch::Tensor y = m.net->forward(x, offsets);
     const torch::Tensor loss = torch::mse_loss(y, x) + 10 * torch::mse_loss(y.narrow(1, 0, 8), x.narrow(1, 0, 8));
     loss.backward();
-    adam.step();
+    adam.step(1e-3, 1e-4);
   }
   state.counters["windows/s"] = benchmark::Counter(static_cast<double>(batch) * state.iterations(), benchmark::Counter::kIsRate);
 }

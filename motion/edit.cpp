@@ -58,13 +58,6 @@ std::vector<std::string> partner_candidates(const std::string& name) {
   return out;
 }
 
-Quat reflect(const Quat& q, int axis) {
-  // S R S with S = reflection across the plane normal to `axis`: keep that axis' component, negate the others.
-  Quat r{q.w, -q.x, -q.y, -q.z};
-  (&r.x)[axis] = (&q.x)[axis];
-  return r;
-}
-
 Vec3 reflect(Vec3 v, int axis) {
   v[axis] = -v[axis];
   return v;
@@ -80,6 +73,13 @@ bool same_layout(const Skeleton& a, const Skeleton& b) {
 }
 
 }  // namespace
+
+Quat reflect(const Quat& q, int axis) {
+  // S R S with S = reflection across the plane normal to `axis`: keep that axis' component, negate the others.
+  Quat r{q.w, -q.x, -q.y, -q.z};
+  (&r.x)[axis] = (&q.x)[axis];
+  return r;
+}
 
 std::vector<int> mirror_map_from_names(const Skeleton& skel) {
   std::vector<int> map(skel.joint_count());

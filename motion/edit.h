@@ -16,6 +16,9 @@ std::vector<int> mirror_map_from_pairs(const Skeleton& skeleton,
                                        const std::vector<std::pair<std::string, std::string>>& pairs);
 // Coordinate axis (0 = X, 1 = Y, 2 = Z) that separates left from right partners in the rest pose.
 int lateral_axis(const Skeleton& skeleton, const std::vector<int>& mirror_map);
+// The rotation S q S, S the reflection across the plane normal to `axis`: how mirror() turns a
+// joint's rotation (linear in q, so it keeps dot products and quaternion signs).
+Quat reflect(const Quat& q, int axis);
 // Reflects the motion across the plane normal to `axis` and swaps left and right joints, keeping
 // the skeleton. Exact for a symmetric skeleton.
 Motion mirror(const Motion& motion, const std::vector<int>& mirror_map, int axis);

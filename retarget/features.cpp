@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/fk.h"
 #include "retarget/autoencoder.h"
@@ -40,21 +41,42 @@ HeadingFrame heading_frame_of(const motion::Motion& motion) {
     for (int t = 0; t < motion.frame_count(); ++t) tilt += std::abs(motion::rotate(motion.rotation(t, 0), a).y());
     if (tilt < best) best = tilt, frame.axis = axis;
   }
-  double sum[4] = {0, 0, 0, 0};
-  motion::Quat first;
-  for (int t = 0; t < motion.frame_count(); ++t) {
-    motion::Quat r = motion::mul(motion::conjugate(heading_of(motion.rotation(t, 0), frame)), motion.rotation(t, 0));
-    if (t == 0) first = r;
-    if (motion::dot(r, first) < 0) r = motion::negate(r);
-    sum[0] += r.w, sum[1] += r.x, sum[2] += r.y, sum[3] += r.z;
+  // The root's mean heading-free rotation and every other joint's mean local rotation, signs
+  // aligned to the first frame's, then to that mean.
+  const int all = motion.joint_count(), frames = motion.frame_count();
+  auto rotation = [&](int t, int k) {
+    return k == 0 ? motion::mul(motion::conjugate(heading_of(motion.rotation(t, 0), frame)), motion.rotation(t, 0))
+                  : motion.rotation(t, k);
+  };
+  frame.reference.resize(all);
+  for (int k = 0; k < all; ++k) {
+    frame.reference[k] = rotation(0, k);
+    for (int pass = 0; pass < 2; ++pass) {
+      double sum[4] = {0, 0, 0, 0};
+      for (int t = 0; t < frames; ++t) {
+        motion::Quat r = rotation(t, k);
+        if (motion::dot(r, frame.reference[k]) < 0) r = motion::negate(r);
+        sum[0] += r.w, sum[1] += r.x, sum[2] += r.y, sum[3] += r.z;
+      }
+      frame.reference[k] = motion::normalize({sum[0], sum[1], sum[2], sum[3]});
+    }
   }
-  frame.reference = motion::normalize({sum[0], sum[1], sum[2], sum[3]});
   return frame;
+}
+
+HeadingFrame mirror_heading_frame(const HeadingFrame& frame, const std::vector<int>& mirror_map, int axis) {
+  if (mirror_map.size() != frame.reference.size()) throw motion::Error("autoencoder features: the mirror map does not fit the heading frame");
+  HeadingFrame out = frame;
+  for (size_t j = 1; j < mirror_map.size(); ++j) out.reference[j] = motion::reflect(frame.reference[mirror_map[j]], axis);
+  return out;
 }
 
 ClipFeatures clip_features(const motion::Motion& motion, const std::vector<int>& joints, const HeadingFrame& heading_frame) {
   const int F = motion.frame_count(), J = static_cast<int>(joints.size()), all = motion.joint_count();
   if (F < 2) throw motion::Error("autoencoder features: a clip needs at least 2 frames");
+  if (static_cast<int>(heading_frame.reference.size()) != all)
+    throw motion::Error("autoencoder features: the heading frame has " + std::to_string(heading_frame.reference.size()) +
+                        " joint references for a skeleton of " + std::to_string(all) + " joints");
   std::vector<motion::DualQuat> dq = motion::to_root_dual_quats(motion);
   std::vector<double> yaw(F);
   for (int t = 0; t < F; ++t) {
@@ -62,11 +84,14 @@ ClipFeatures clip_features(const motion::Motion& motion, const std::vector<int>&
     const motion::Quat heading = heading_of(frame[0].real, heading_frame);
     yaw[t] = yaw_of(heading);
     const motion::Quat undo = motion::conjugate(heading);
-    for (int k = 0; k < all; ++k) frame[k] = premultiply(undo, frame[k]);
-    if (motion::dot(frame[0].real, heading_frame.reference) < 0) frame[0] = {motion::negate(frame[0].real), motion::negate(frame[0].dual)};
-    for (int k = 1; k < all; ++k)
-      if (motion::dot(frame[k].real, frame[motion.skeleton.joints[k].parent].real) < 0)
-        frame[k] = {motion::negate(frame[k].real), motion::negate(frame[k].dual)};
+    for (int k = 0; k < all; ++k) {
+      frame[k] = premultiply(undo, frame[k]);
+      // In the hemisphere of the root's reference, or of the parent's rotation times the joint's
+      // reference local rotation: parents come first, so signs follow down the chain.
+      const motion::Quat toward = k == 0 ? heading_frame.reference[0]
+                                         : motion::mul(frame[motion.skeleton.joints[k].parent].real, heading_frame.reference[k]);
+      if (motion::dot(frame[k].real, toward) < 0) frame[k] = {motion::negate(frame[k].real), motion::negate(frame[k].dual)};
+    }
   }
   ClipFeatures out;
   out.features = torch::zeros({(J + 1) * kDualQuatChannels, F}, torch::kFloat);

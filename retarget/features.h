@@ -25,22 +25,31 @@ struct ClipFeatures {
 };
 
 // How a species' heading is read from its root: the direction of one local axis of the root,
-// projected on the floor; and the root's typical rotation once the heading is out, which picks
+// projected on the floor; and each joint's typical rotation once the heading is out, which picks
 // the sign of every frame's. Chosen per species from data (heading_frame_of), since rigs' root
 // axes point every which way (MANN's dog stands on its side at rest).
 struct HeadingFrame {
-  int axis = 2;                   // 0, 1, 2: the root's local X, Y or Z
-  motion::Quat reference;         // the mean heading-free root rotation
+  int axis = 2;                            // 0, 1, 2: the root's local X, Y or Z
+  // Per skeleton joint, its mean rotation: the root's heading-free, the others' local.
+  std::vector<motion::Quat> reference;
 };
 
-// The local axis that stays closest to horizontal over the clip, and the mean rotation left.
+// The local axis that stays closest to horizontal over the clip, and the mean rotations left.
 HeadingFrame heading_frame_of(const motion::Motion& motion);
+
+// The frame for clips mirrored by motion::mirror(map, axis): each joint's reference is its
+// partner's, reflected, so a mirrored clip keeps its original's signs. (The original references
+// would not do: a rig's joint frames need not be symmetric, and MANN's mirrored head and
+// shoulders crossed their hemispheres' edges.) The root's stays: mirroring kept its signs.
+HeadingFrame mirror_heading_frame(const HeadingFrame& frame, const std::vector<int>& mirror_map, int axis);
 
 // The heading (turn about Y, as the quaternion (c, 0, s, 0)) of a root rotation.
 motion::Quat heading_of(const motion::Quat& root_rotation, const HeadingFrame& frame);
 
-// Signs need no unrolling: the root's heading-free rotation is taken in the hemisphere of the
-// frame's reference, and every other joint in its parent's (its local rotation has w ≥ 0).
+// Signs need no unrolling: the root's heading-free rotation is taken in the hemisphere of its
+// reference, and each other joint's local rotation in its reference's. (Around the identity, as
+// before, MANN's spine and forelegs flipped sign 10–45 times a clip: its rig's local rotations
+// pass 180°.) Throws unless `frame` has a reference per joint.
 ClipFeatures clip_features(const motion::Motion& motion, const std::vector<int>& joints, const HeadingFrame& frame);
 
 // The motion of `skeleton` the features [(J + 1) × 8, frames] describe: modelled joints from their

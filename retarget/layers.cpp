@@ -36,10 +36,16 @@ using torch::autograd::AutogradContext;
 using torch::autograd::variable_list;
 
 // An unpadded conv1d by oneDNN whatever the batch: libtorch sends a batch of one to its slow
-// im2col path, 3–10× slower here.
+// im2col path, 3–10× slower here. The weight is [out, in, K], or prepacked().
 torch::Tensor onednn_conv1d(const torch::Tensor& x, const torch::Tensor& weight, int64_t stride = 1, int64_t dilation = 1) {
-  return at::mkldnn_convolution(x.unsqueeze(2), weight.unsqueeze(2), c10::nullopt, {0, 0}, {1, stride}, {1, dilation}, 1)
-      .squeeze(2);
+  const torch::Tensor w = weight.is_mkldnn() ? weight : weight.unsqueeze(2);
+  return at::mkldnn_convolution(x.unsqueeze(2), w, c10::nullopt, {0, 0}, {1, stride}, {1, dilation}, 1).squeeze(2);
+}
+
+// A weight [out, in, K] in oneDNN's own layout for a convolution at `stride`. A plain weight is
+// reordered on every call: at batch 1 that took 3/4 of each convolution (0.74 against 0.19 ms).
+torch::Tensor prepacked(const torch::Tensor& weight, int64_t stride) {
+  return at::mkldnn_reorder_conv2d_weight(weight.unsqueeze(2).contiguous().to_mkldnn(), {0, 0}, {1, stride}, {1, 1}, 1);
 }
 
 torch::Tensor gathered(const torch::Tensor& x, const torch::Tensor& channels) {
@@ -56,6 +62,93 @@ torch::Tensor padded(const torch::Tensor& x, const Padding& pad) {
   return pad.replicate ? torch::replication_pad1d(x, {pad.left, pad.right}) : torch::constant_pad_nd(x, {pad.left, pad.right});
 }
 
+// w [O, I, K] → [I, O, K] with the taps reversed, in one pass (transpose + flip + contiguous in
+// libtorch took three, and most of a small batch's backward).
+torch::Tensor transposed_flipped(const torch::Tensor& weight) {
+  const torch::Tensor w = weight.contiguous();
+  const int64_t O = w.size(0), I = w.size(1), K = w.size(2);
+  torch::Tensor out = torch::empty({I, O, K}, w.options());
+  const float* src = w.data_ptr<float>();
+  float* dst = out.data_ptr<float>();
+  at::parallel_for(0, I, 16, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i)
+      for (int64_t o = 0; o < O; ++o) {
+        const float* a = src + (o * I + i) * K;
+        float* b = dst + (i * O + o) * K;
+        for (int64_t k = 0; k < K; ++k) b[k] = a[K - 1 - k];
+      }
+  });
+  return out;
+}
+
+// The polyphase weights of an upsampling layer as a linear map of its taps, in one pass each way:
+// w [O, I, K] → [O × 2, I, taps], entry (o, r, i, t) = Σ_k C[r × taps + t][k] · w[o, i, k], with C
+// (make_fold's) a few non-zeros per row. As libtorch ops (pad, filter, strided slices, stack) its
+// backward allocated and zero-filled full-size tensors per slice: 40 % of a batch-16 step.
+class FoldTaps : public torch::autograd::Function<FoldTaps> {
+ public:
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& weight, const torch::Tensor& coefficients) {
+    ctx->saved_data["coefficients"] = coefficients;
+    ctx->saved_data["shape"] = weight.sizes().vec();
+    const torch::Tensor w = weight.contiguous();
+    const int64_t O = w.size(0), I = w.size(1), K = w.size(2), taps = coefficients.size(0) / 2;
+    const std::vector<Terms> rows = terms_by_row(coefficients);
+    torch::Tensor out = torch::empty({O, 2, I, taps}, w.options());
+    const float* src = w.data_ptr<float>();
+    float* dst = out.data_ptr<float>();
+    at::parallel_for(0, O * I, 256, [&](int64_t begin, int64_t end) {
+      for (int64_t oi = begin; oi < end; ++oi) {
+        const int64_t o = oi / I, i = oi % I;
+        const float* a = src + oi * K;
+        for (int64_t r = 0; r < 2; ++r) {
+          float* b = dst + ((o * 2 + r) * I + i) * taps;
+          for (int64_t t = 0; t < taps; ++t) {
+            float sum = 0;
+            for (const auto& [k, c] : rows[r * taps + t]) sum += c * a[k];
+            b[t] = sum;
+          }
+        }
+      }
+    });
+    return out.view({2 * O, I, taps});
+  }
+
+  static variable_list backward(AutogradContext* ctx, variable_list grads) {
+    const torch::Tensor coefficients = ctx->saved_data["coefficients"].toTensor();
+    const std::vector<int64_t> shape = ctx->saved_data["shape"].toIntVector();
+    const int64_t O = shape[0], I = shape[1], K = shape[2], taps = coefficients.size(0) / 2;
+    const std::vector<Terms> columns = terms_by_row(coefficients.t());  // per tap k: (r × taps + t, C)
+    const torch::Tensor g = grads[0].contiguous();
+    torch::Tensor gw = torch::empty({O, I, K}, g.options());
+    const float* src = g.data_ptr<float>();
+    float* dst = gw.data_ptr<float>();
+    at::parallel_for(0, O * I, 256, [&](int64_t begin, int64_t end) {
+      for (int64_t oi = begin; oi < end; ++oi) {
+        const int64_t o = oi / I, i = oi % I;
+        const float* phase[2] = {src + ((o * 2) * I + i) * taps, src + ((o * 2 + 1) * I + i) * taps};
+        for (int64_t k = 0; k < K; ++k) {
+          float sum = 0;
+          for (const auto& [rt, c] : columns[k]) sum += c * phase[rt / taps][rt % taps];
+          dst[oi * K + k] = sum;
+        }
+      }
+    });
+    return {gw, torch::Tensor()};
+  }
+
+ private:
+  using Terms = std::vector<std::pair<int64_t, float>>;  // (column, coefficient), non-zero only
+  static std::vector<Terms> terms_by_row(const torch::Tensor& matrix) {
+    const torch::Tensor m = matrix.contiguous();
+    std::vector<Terms> rows(m.size(0));
+    const auto a = m.accessor<float, 2>();
+    for (int64_t r = 0; r < m.size(0); ++r)
+      for (int64_t c = 0; c < m.size(1); ++c)
+        if (a[r][c] != 0) rows[r].emplace_back(c, a[r][c]);
+    return rows;
+  }
+};
+
 // Gradient of a padded conv1d's input x (of `frames`), from the padded input xp. At stride 1, a
 // forward convolution of the output gradient with the flipped, transposed weights (made
 // contiguous: 1.7× faster) over x's own frames only; with replicated ends, the padding's share
@@ -70,16 +163,15 @@ torch::Tensor input_gradient(const torch::Tensor& gy, const torch::Tensor& xp, c
         .narrow(2, pad.left, frames);
   }
   const int64_t k = weight.size(2), outputs = gy.size(2);
-  torch::Tensor gx = onednn_conv1d(torch::constant_pad_nd(gy, {k - 1 - pad.left, k - 1 - pad.right}),
-                                   weight.transpose(0, 1).flip({2}).contiguous());
+  torch::Tensor gx = onednn_conv1d(torch::constant_pad_nd(gy, {k - 1 - pad.left, k - 1 - pad.right}), transposed_flipped(weight));
   if (!pad.replicate) return gx;
   // (A clip of fewer frames than the padding has fewer output frames to sum over.)
   if (const int64_t n = std::min(pad.left, outputs); n > 0) {  // Σ over t < left of (taps d < left − t)ᵀ gy[t]
-    const torch::Tensor prefix = weight.cumsum(2).narrow(2, 0, pad.left).flip({2}).narrow(2, 0, n);
+    const torch::Tensor prefix = weight.narrow(2, 0, pad.left).cumsum(2).flip({2}).narrow(2, 0, n);
     gx.narrow(2, 0, 1).add_(onednn_conv1d(gy.narrow(2, 0, n), prefix.transpose(0, 1).contiguous()));
   }
   if (const int64_t n = std::min(pad.right, outputs); n > 0) {  // Σ over the last `right` t of (taps d ≥ K − 1 − u)ᵀ gy[t]
-    const torch::Tensor suffix = weight.flip({2}).cumsum(2).flip({2}).narrow(2, k - pad.right, pad.right).flip({2});
+    const torch::Tensor suffix = weight.narrow(2, k - pad.right, pad.right).flip({2}).cumsum(2);
     gx.narrow(2, frames - 1, 1)
         .add_(onednn_conv1d(gy.narrow(2, outputs - n, n), suffix.narrow(2, pad.right - n, n).transpose(0, 1).contiguous()));
   }
@@ -97,22 +189,28 @@ torch::Tensor weight_gradient(const torch::Tensor& gy, const torch::Tensor& x, c
   return g.narrow(2, 0, weight.size(2)).transpose(0, 1).contiguous();
 }
 
-// The input padded, then one convolution per block over its gathered input channels (an empty
+// The padded input through one convolution per block over its gathered input channels (an empty
 // index: all of them), concatenated along the channels.
+torch::Tensor convolve_blocks(const torch::Tensor& xp, torch::TensorList weights, const std::vector<torch::Tensor>& gathers,
+                              int64_t stride) {
+  std::vector<torch::Tensor> parts;
+  for (size_t b = 0; b < weights.size(); ++b) parts.push_back(onednn_conv1d(gathered(xp, gathers[b]), weights[b], stride));
+  return parts.size() == 1 ? parts[0] : torch::cat(parts, 1);
+}
+
+// convolve_blocks of the padded input, with its backward pass as forward convolutions.
 class BlockConv : public torch::autograd::Function<BlockConv> {
  public:
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, torch::TensorList weights,
                                const std::vector<torch::Tensor>& gathers, int64_t stride, Padding pad) {
     const torch::Tensor xp = padded(x, pad);
-    std::vector<torch::Tensor> parts;
-    for (size_t b = 0; b < weights.size(); ++b) parts.push_back(onednn_conv1d(gathered(xp, gathers[b]), weights[b], stride));
     variable_list saved{xp};
     saved.insert(saved.end(), weights.begin(), weights.end());
     ctx->save_for_backward(saved);
     ctx->saved_data["gathers"] = gathers;
     ctx->saved_data["stride"] = stride;
     ctx->saved_data["pad"] = std::vector<int64_t>{pad.left, pad.right, pad.replicate ? 1 : 0, x.size(1), x.size(2)};
-    return parts.size() == 1 ? parts[0] : torch::cat(parts, 1);
+    return convolve_blocks(xp, weights, gathers, stride);
   }
 
   static variable_list backward(AutogradContext* ctx, variable_list grads) {
@@ -207,7 +305,7 @@ SkeletalConvImpl::SkeletalConvImpl(std::vector<std::vector<int>> neighbours, int
 // Output frame 2t + r of the upsampled convolution is Σ_k W[k] up[2t + r + k − p], and each
 // up[m] is 3/4 of its nearer input frame plus 1/4 of the next. So phase r's tap on input frame
 // t + d is the filter [¼ ¾ ¾ ¼] run along the kernel's taps at stride 2: fold_taps_ taps, the
-// first at d = −fold_left_. The kernel is zero-padded by fold_pad_ taps for the filter's reach.
+// first at d = −fold_left_: a row of fold_coefficients_ per phase and tap.
 void SkeletalConvImpl::make_fold() {
   const int p = kernel_ / 2;
   int low = 0, high = 0;
@@ -218,7 +316,14 @@ void SkeletalConvImpl::make_fold() {
       low = std::min({low, s, far}), high = std::max({high, s, far});
     }
   fold_left_ = -low, fold_taps_ = high - low + 1;
-  fold_pad_ = std::max({0, 2 + 2 * fold_left_ - p, -2 * fold_left_ + p + 2 * fold_taps_ - kernel_ + 1});
+  // Phase r's tap t is the filter [¼ ¾ ¾ ¼] over the kernel's taps from k = 2t − 2 fold_left_ + p − 1 − r.
+  static constexpr float kFilter[4] = {0.25f, 0.75f, 0.75f, 0.25f};
+  fold_coefficients_ = torch::zeros({2 * fold_taps_, kernel_});
+  auto c = fold_coefficients_.accessor<float, 2>();
+  for (int r = 0; r < 2; ++r)
+    for (int t = 0; t < fold_taps_; ++t)
+      for (int j = 0; j < 4; ++j)
+        if (const int k = 2 * t - 2 * fold_left_ + p - 1 - r + j; k >= 0 && k < kernel_) c[r * fold_taps_ + t][k] += kFilter[j];
 }
 
 std::vector<torch::Tensor> SkeletalConvImpl::block_weights() const {
@@ -231,40 +336,32 @@ std::vector<torch::Tensor> SkeletalConvImpl::block_weights() const {
       continue;
     }
     // [out, in, K] → [out × 2 phases, in, taps], phases interleaved per output channel.
-    const torch::Tensor wp = torch::constant_pad_nd(w, {fold_pad_, fold_pad_});
-    const int64_t n = wp.size(2) - 3, first = -2 * fold_left_ + kernel_ / 2 + fold_pad_;
-    const torch::Tensor u = 0.25 * (wp.narrow(2, 0, n) + wp.narrow(2, 3, n)) + 0.75 * (wp.narrow(2, 1, n) + wp.narrow(2, 2, n));
-    auto phase = [&](int64_t start) { return u.slice(2, start, start + 2 * (fold_taps_ - 1) + 1, 2); };
-    weights.push_back(torch::stack({phase(first - 1), phase(first - 2)}, 1).reshape({2 * w.size(0), w.size(1), fold_taps_}));
+    weights.push_back(FoldTaps::apply(w, fold_coefficients_));
   }
   return weights;
 }
 
 torch::Tensor SkeletalConvImpl::forward(const torch::Tensor& x, const torch::Tensor& joint_bias) const {
-  std::vector<torch::Tensor> fresh;
-  const std::vector<torch::Tensor>* weights = &fresh;
+  const int64_t conv_stride = upsample_ ? 1 : stride_, p = kernel_ / 2;
+  const Padding pad = upsample_ ? Padding{fold_left_, fold_taps_ - 1 - fold_left_, true} : Padding{p, p, false};
+  torch::Tensor y;
   if (torch::GradMode::is_enabled()) {
-    fresh = block_weights();
+    y = BlockConv::apply(x, torch::TensorList(block_weights()), input_channels_, conv_stride, pad);
   } else {
-    // Without a graph, the masked (and folded) weights are reused until a parameter changes: at
-    // batch 1 making them cost more than the convolutions.
+    // Without a graph, the masked (and folded) weights are kept prepacked until a parameter
+    // changes: at batch 1 making and reordering them cost more than the convolutions.
     std::vector<int64_t> versions;
     for (size_t b = 0; b < blocks_.size(); ++b) versions.push_back(weights_[b]._version()), versions.push_back(masks_[b]._version());
     if (versions != cached_versions_ || cached_weights_.empty()) {
-      cached_weights_ = block_weights();
+      cached_weights_.clear();
+      for (const torch::Tensor& w : block_weights()) cached_weights_.push_back(prepacked(w, conv_stride));
       cached_versions_ = versions;
     }
-    weights = &cached_weights_;
+    y = convolve_blocks(padded(x, pad), cached_weights_, input_channels_, conv_stride);
   }
-  torch::Tensor y;
   if (upsample_) {
     const int64_t batch = x.size(0), frames = x.size(2);
-    const Padding ends{fold_left_, fold_taps_ - 1 - fold_left_, true};
-    y = BlockConv::apply(x, torch::TensorList(*weights), input_channels_, int64_t{1}, ends);
     y = y.view({batch, -1, 2, frames}).transpose(2, 3).reshape({batch, -1, 2 * frames});
-  } else {
-    const int64_t p = kernel_ / 2;
-    y = BlockConv::apply(x, torch::TensorList(*weights), input_channels_, int64_t{stride_}, Padding{p, p, false});
   }
   const torch::Tensor shift = joint_bias.defined() ? (joint_bias + bias_).unsqueeze(-1) : bias_.view({1, -1, 1});
   return y + shift;

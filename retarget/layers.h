@@ -61,9 +61,10 @@ class SkeletalConvImpl : public torch::nn::Module {
   torch::Tensor bias_;
   void make_fold();
   std::vector<torch::Tensor> block_weights() const;  // masked, and folded when upsampling
-  int fold_left_ = 0, fold_taps_ = 0, fold_pad_ = 0;  // upsample: see make_fold()
-  // block_weights() as of these parameter versions, for forward passes without a graph (not
-  // thread-safe: one forward at a time per layer).
+  int fold_left_ = 0, fold_taps_ = 0;  // upsample: see make_fold()
+  torch::Tensor fold_coefficients_;    // [2 × fold_taps_, kernel]: the polyphase taps from the kernel's
+  // block_weights() as of these parameter versions, prepacked for oneDNN, for forward passes
+  // without a graph (not thread-safe: one forward at a time per layer).
   mutable std::vector<torch::Tensor> cached_weights_;
   mutable std::vector<int64_t> cached_versions_;
 };

@@ -54,8 +54,9 @@ json spec_json(const ModelSpec& s) {
   j["primal"] = s.primal;
   j["dropped"] = s.dropped;
   j["neighbour_distance"] = s.neighbour_distance;
-  const motion::Quat& r = s.heading.reference;
-  j["heading"] = {{"axis", s.heading.axis}, {"reference", {r.w, r.x, r.y, r.z}}};
+  json references = json::array();
+  for (const motion::Quat& r : s.heading.reference) references.push_back({r.w, r.x, r.y, r.z});
+  j["heading"] = {{"axis", s.heading.axis}, {"reference", references}};
   j["channels"] = s.network.channels;
   j["kernel"] = s.network.kernel;
   j["downsample_levels"] = s.network.downsample_levels;
@@ -72,9 +73,14 @@ ModelSpec spec_from_json(const json& j, const std::string& path) {
   s.dropped = j.at("dropped").get<std::vector<std::string>>();
   s.neighbour_distance = j.at("neighbour_distance").get<int>();
   s.heading.axis = j.at("heading").at("axis").get<int>();
-  const std::vector<double> r = j.at("heading").at("reference").get<std::vector<double>>();
-  if (s.heading.axis < 0 || s.heading.axis > 2 || r.size() != 4) throw motion::Error(path + ": bad heading frame in the model header");
-  s.heading.reference = {r[0], r[1], r[2], r[3]};
+  if (s.heading.axis < 0 || s.heading.axis > 2) throw motion::Error(path + ": bad heading axis in the model header");
+  for (const std::vector<double>& r : j.at("heading").at("reference").get<std::vector<std::vector<double>>>()) {
+    if (r.size() != 4) throw motion::Error(path + ": bad joint reference in the model header's heading frame");
+    s.heading.reference.push_back({r[0], r[1], r[2], r[3]});
+  }
+  if (s.heading.reference.size() != s.skeleton.joints.size())
+    throw motion::Error(path + ": the model header's heading frame has " + std::to_string(s.heading.reference.size()) +
+                        " joint references for a skeleton of " + std::to_string(s.skeleton.joints.size()) + " joints");
   s.network.channels = j.at("channels").get<std::vector<int>>();
   s.network.kernel = j.at("kernel").get<int>();
   s.network.downsample_levels = j.at("downsample_levels").get<int>();

@@ -52,8 +52,9 @@ struct CheckpointState {
   std::map<std::string, torch::Tensor> tensors;
 };
 
+// 3: every joint's sign from its own reference rotation (2: from its parent's rotation);
 // 2: the decoder's upsampled signal continues its end frames (1 zero-padded it).
-constexpr int kModelFileVersion = 2;
+constexpr int kModelFileVersion = 3;
 
 // Writes atomically. The checkpoint state is optional.
 void save_model(const std::string& path, const AeModel& model, const CheckpointState* checkpoint = nullptr);

@@ -9,6 +9,7 @@
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/normalise.h"
+#include "retarget/adamw.h"
 #include "retarget/features.h"
 
 namespace puppetry::retarget {
@@ -82,60 +83,22 @@ struct Window {
   int clip = 0, start = 0;
 };
 
+// Standard normal noise shaped like `t`, from `rng` (not torch's global generator), so a resumed
+// run draws what the uninterrupted one would have.
+torch::Tensor gaussian_like(const torch::Tensor& t, std::mt19937_64& rng) {
+  torch::Tensor noise = torch::empty(t.sizes(), torch::kFloat);
+  std::normal_distribution<float> normal(0, 1);
+  float* p = noise.data_ptr<float>();
+  for (int64_t i = 0; i < noise.numel(); ++i) p[i] = normal(rng);
+  return noise;
+}
+
 std::vector<Window> windows_of(const std::vector<ClipData>& clips, int window, int stride) {
   std::vector<Window> out;
   for (size_t c = 0; c < clips.size(); ++c)
     for (int s = 0; s + window <= clips[c].frames; s += stride) out.push_back({static_cast<int>(c), s});
   return out;
 }
-
-// AdamW (decoupled weight decay), with state that a checkpoint can carry.
-class AdamW {
- public:
-  explicit AdamW(const torch::OrderedDict<std::string, torch::Tensor>& params) {
-    for (const auto& p : params) {
-      names_.push_back(p.key());
-      params_.push_back(p.value());
-      m_.push_back(torch::zeros_like(p.value()));
-      v_.push_back(torch::zeros_like(p.value()));
-    }
-  }
-  void zero_grad() {
-    for (auto& p : params_)
-      if (p.grad().defined()) p.grad().zero_();
-  }
-  void step(double lr, double weight_decay) {
-    torch::NoGradGuard no_grad;
-    ++steps_;
-    const double b1 = 0.9, b2 = 0.999, eps = 1e-8;
-    const double c1 = 1 - std::pow(b1, static_cast<double>(steps_)), c2 = 1 - std::pow(b2, static_cast<double>(steps_));
-    for (size_t i = 0; i < params_.size(); ++i) {
-      const torch::Tensor& g = params_[i].grad();
-      if (!g.defined()) continue;
-      params_[i].mul_(1 - lr * weight_decay);
-      m_[i].mul_(b1).add_(g, 1 - b1);
-      v_[i].mul_(b2).addcmul_(g, g, 1 - b2);
-      params_[i].addcdiv_(m_[i], (v_[i] / c2).sqrt_().add_(eps), -lr / c1);
-    }
-  }
-  void save(CheckpointState& s) const {
-    for (size_t i = 0; i < names_.size(); ++i) s.tensors["adam.m." + names_[i]] = m_[i], s.tensors["adam.v." + names_[i]] = v_[i];
-  }
-  void load(const CheckpointState& s, long long steps) {
-    torch::NoGradGuard no_grad;
-    for (size_t i = 0; i < names_.size(); ++i) {
-      m_[i].copy_(s.tensors.at("adam.m." + names_[i]));
-      v_[i].copy_(s.tensors.at("adam.v." + names_[i]));
-    }
-    steps_ = steps;
-  }
-  long long steps() const { return steps_; }
-
- private:
-  std::vector<std::string> names_;
-  std::vector<torch::Tensor> params_, m_, v_;
-  long long steps_ = 0;
-};
 
 // Root-space joint positions [B, joints, 3, T] by forward kinematics from the rotations of dual
 // quaternions [B, joints, 8, T] (normalised here) and the bones [B, joints, 3]: what a decoded
@@ -168,6 +131,7 @@ class Trainer {
       throw motion::Error("train-ae: give a number of epochs or minutes");
     if (!(o.learning_rate > 0) || o.weight_decay < 0 || o.root_weight < 0 || o.fk_weight < 0)
       throw motion::Error("train-ae: learning rate must be positive and the weights not negative");
+    if (!(o.input_noise >= 0 && o.input_noise <= 10)) throw motion::Error("train-ae: --input-noise must be within 0..10 deviations");
     if (o.speeds.empty()) throw motion::Error("train-ae: --speeds needs at least one factor (1 trains on the clips as they are)");
     for (double s : o.speeds)
       if (!(s >= 0.25 && s <= 4)) throw motion::Error("train-ae: --speeds: factor " + std::to_string(s) + " is outside 0.25..4");
@@ -208,7 +172,7 @@ class Trainer {
         torch::Tensor x, offsets;
         make_batch(train_, std::vector<Window>(order.begin() + batch_ * batch, order.begin() + (batch_ + 1) * batch), &rng, x, offsets);
         adam_.zero_grad();
-        const torch::Tensor loss = loss_of(x, offsets);
+        const torch::Tensor loss = loss_of(x, offsets, &rng);
         loss.backward();
         const double lr = learning_rate(batches);
         adam_.step(lr, o_.weight_decay);
@@ -280,7 +244,7 @@ class Trainer {
     const ClipFeatures f = clip_features(clip, model_.joints, model_.spec.heading);
     d.features = hold_last_frame(f.features, window_), d.offsets = f.offsets, d.frames = static_cast<int>(d.features.size(1));
     if (with_mirror)
-      d.mirrored = hold_last_frame(clip_features(motion::mirror(clip, mirror_map_, lateral_axis_), model_.joints, model_.spec.heading).features, window_);
+      d.mirrored = hold_last_frame(clip_features(motion::mirror(clip, mirror_map_, lateral_axis_), model_.joints, mirrored_heading_).features, window_);
     return d;
   }
 
@@ -298,7 +262,10 @@ class Trainer {
       try {
         mirror_map_ = motion::mirror_map_from_names(model_.spec.skeleton);
         for (size_t j = 0; j < mirror_map_.size(); ++j) mirror = mirror || mirror_map_[j] != static_cast<int>(j);
-        if (mirror) lateral_axis_ = motion::lateral_axis(model_.spec.skeleton, mirror_map_);
+        if (mirror) {
+          lateral_axis_ = motion::lateral_axis(model_.spec.skeleton, mirror_map_);
+          mirrored_heading_ = mirror_heading_frame(model_.spec.heading, mirror_map_, lateral_axis_);
+        }
       } catch (const motion::Error&) {
         mirror = false;  // no left/right partners to swap: the creature is trained unmirrored
       }
@@ -360,7 +327,7 @@ class Trainer {
     for (const json& e : s.at("curve"))
       curve_.push_back({e.at(0).get<int>(), e.at(1).get<long long>(), e.at(2).get<double>(), e.at(3).get<double>(),
                         e.at(4).get<double>(), e.at(5).get<double>()});
-    adam_.load(state, s.at("steps").get<long long>());
+    adam_.load(state.tensors, s.at("steps").get<long long>());
     for (const auto& [name, t] : state.tensors)
       if (name.rfind("best.", 0) == 0) best_[name.substr(5)] = t;
   }
@@ -374,7 +341,7 @@ class Trainer {
                       {"best_validation", best_validation_}, {"last_validation", last_validation_},
                       {"elapsed_s", elapsed_s}, {"steps", adam_.steps()}, {"curve", curve}}
                      .dump();
-    adam_.save(state);
+    adam_.save(state.tensors);
     for (const auto& [name, t] : best_) state.tensors["best." + name] = t;
     model_.record.steps = adam_.steps(), model_.record.epochs = epoch_, model_.record.seconds = elapsed_s;
     save_model(o_.checkpoint_path, model_, &state);
@@ -427,9 +394,12 @@ class Trainer {
     offsets = torch::stack(os);
   }
 
-  torch::Tensor loss_of(const torch::Tensor& raw, const torch::Tensor& offsets) const {
+  // The training loss of a batch; `rng` (training only) draws the input noise.
+  torch::Tensor loss_of(const torch::Tensor& raw, const torch::Tensor& offsets, std::mt19937_64* rng = nullptr) const {
     const torch::Tensor target = model_.net->normalise(raw);
-    const torch::Tensor out = model_.net->forward(target, model_.net->normalise_offsets(offsets));
+    torch::Tensor primal = model_.net->primal_of(target);
+    if (rng && o_.input_noise > 0) primal = primal + o_.input_noise * gaussian_like(primal, *rng);
+    const torch::Tensor out = model_.net->decode(model_.net->encode(primal), model_.net->normalise_offsets(offsets));
     // Constant channels are left out: denormalise() replaces them by their constant.
     const torch::Tensor w = model_.net->varying().view({1, -1, 1});
     const torch::Tensor err = (out - target).pow(2) * w;
@@ -471,6 +441,7 @@ class Trainer {
   double height_m_ = 0;
   std::vector<int> mirror_map_;
   int lateral_axis_ = 0;
+  HeadingFrame mirrored_heading_;  // signs for mirrored clips (mirror_heading_frame)
   std::vector<ClipData> train_, validation_;
   std::vector<int> test_;
   int epoch_ = 0, batch_ = 0, planned_epochs_ = 0, epoch_batches_ = 0, best_epoch_ = 0;

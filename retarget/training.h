@@ -33,6 +33,9 @@ struct TrainOptions {
   std::vector<std::string> validation_files, test_files;
   // Time-warp augmentation: each training clip is also played at these speed factors (1 = as is).
   std::vector<double> speeds = {1.0};
+  // Denoising: Gaussian noise of this many deviations on the encoder's input (the target stays
+  // clean), so a dozen clips are not simply memorised; 0: off.
+  double input_noise = 0;
   std::string checkpoint_path;  // written atomically after every epoch and on a stop; "" for none
   const std::atomic<bool>* stop = nullptr;  // set (by a signal handler) to stop after the current step
 };

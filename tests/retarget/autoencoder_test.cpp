@@ -10,6 +10,8 @@
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "retarget/adamw.h"
+#include "retarget/cpu.h"
 #include "retarget/evaluate.h"
 #include "retarget/features.h"
 #include "retarget/training.h"
@@ -75,6 +77,13 @@ TEST(SkeletalConv, MatchesTheMaskedDenseConvolutionInOutputsAndGradients) {
     EXPECT_LT((y - yd).abs().max().item<double>(), 1e-5) << "stride " << stride;
     EXPECT_LT((gx - x.grad()).abs().max().item<double>(), 1e-5) << "stride " << stride;
     EXPECT_LT((gw - gradients(*conv)).abs().max().item<double>(), 1e-4) << "stride " << stride;
+    {
+      // Without a graph the weights are prepacked and cached: the same outputs, also after a change.
+      torch::NoGradGuard no_grad;
+      EXPECT_LT((conv->forward(x, bias) - y).abs().max().item<double>(), 1e-5) << "stride " << stride;
+      conv->parameters()[0].mul_(2);
+      EXPECT_GT((conv->forward(x, bias) - y).abs().max().item<double>(), 1e-3) << "stride " << stride;
+    }
     // The sparse one does less work than the dense one, and no less than the useful work.
     EXPECT_LT(conv->executed_macs_per_frame(), conv->dense_mask().numel() * 1);
     // Polyphase, the upsampling form runs fewer than the masked dense one's non-zero multiply-adds.
@@ -197,6 +206,34 @@ std::vector<retarget::TrainClip> dog_clips(const retarget::AeModel& m) {
   return clips;
 }
 
+TEST(AdamW, StepsAsTorchsAdamWDoes) {
+  // The fused update against libtorch's AdamW on the same parameters and gradients, over a few steps.
+  torch::manual_seed(3);
+  torch::nn::Linear ours(7, 5), theirs(7, 5);
+  {
+    torch::NoGradGuard no_grad;
+    for (size_t i = 0; i < ours->parameters().size(); ++i) theirs->parameters()[i].copy_(ours->parameters()[i]);
+  }
+  const torch::Tensor initial = ours->weight.detach().clone();
+  const int64_t version_before = ours->weight._version();
+  retarget::AdamW adam(ours->named_parameters());
+  torch::optim::AdamW reference(theirs->parameters(), torch::optim::AdamWOptions(2e-2).weight_decay(0.1));
+  const torch::Tensor x = torch::randn({9, 7}), target = torch::randn({9, 5});
+  for (int step = 0; step < 4; ++step) {
+    adam.zero_grad();
+    reference.zero_grad();
+    torch::mse_loss(ours->forward(x), target).backward();
+    torch::mse_loss(theirs->forward(x), target).backward();
+    adam.step(2e-2, 0.1);
+    reference.step();
+  }
+  EXPECT_EQ(adam.steps(), 4);
+  EXPECT_GE(ours->weight._version(), version_before + 4);  // caches keyed on the version see each step
+  for (size_t i = 0; i < ours->parameters().size(); ++i)
+    EXPECT_TRUE(torch::allclose(ours->parameters()[i], theirs->parameters()[i], 1e-5, 1e-6));
+  EXPECT_GT((ours->weight - initial).abs().max().item<double>(), 0.05);  // four steps of about lr each
+}
+
 retarget::TrainOptions tiny_options(int epochs) {
   retarget::TrainOptions o;
   o.epochs = epochs;
@@ -208,7 +245,7 @@ retarget::TrainOptions tiny_options(int epochs) {
 }
 
 TEST(Training, ATinyConfigurationLearnsTenfoldWithinMinutes) {
-  torch::set_num_threads(1);  // ctest runs cases side by side
+  retarget::set_cpu_threads(1);  // ctest runs cases side by side
   const motion::Motion reference = dog_gait("trot", 2);
   torch::manual_seed(1);
   retarget::AeModel m = retarget::make_model(tiny_spec(reference));
@@ -225,7 +262,7 @@ TEST(Training, ATinyConfigurationLearnsTenfoldWithinMinutes) {
 }
 
 TEST(Training, TheSameSeedGivesIdenticalWeightsAndAResumeCarriesOnExactly) {
-  torch::set_num_threads(1);  // ctest runs cases side by side
+  retarget::set_cpu_threads(1);  // ctest runs cases side by side
   const motion::Motion reference = dog_gait("trot", 2);
   auto fresh = [&] {
     torch::manual_seed(1);
@@ -236,15 +273,23 @@ TEST(Training, TheSameSeedGivesIdenticalWeightsAndAResumeCarriesOnExactly) {
     for (const auto& p : m.net->parameters()) w.push_back(p.detach().flatten());
     return torch::cat(w);
   };
-  retarget::AeModel a = fresh(), b = fresh();
+  // With input noise, whose draws must follow the seed and the step too.
+  auto noisy = [](int epochs) {
+    retarget::TrainOptions o = tiny_options(epochs);
+    o.input_noise = 0.1;
+    return o;
+  };
+  retarget::AeModel a = fresh(), b = fresh(), clean = fresh();
   const std::vector<retarget::TrainClip> clips = dog_clips(a);
-  retarget::train_autoencoder(a, clips, tiny_options(3));
-  retarget::train_autoencoder(b, clips, tiny_options(3));
+  retarget::train_autoencoder(a, clips, noisy(3));
+  retarget::train_autoencoder(b, clips, noisy(3));
+  retarget::train_autoencoder(clean, clips, tiny_options(3));
   EXPECT_TRUE(torch::equal(weights(a), weights(b)));
+  EXPECT_FALSE(torch::equal(weights(a), weights(clean)));
 
   // Stop in the middle of epoch 2, then resume from the checkpoint.
   retarget::AeModel c = fresh();
-  retarget::TrainOptions o = tiny_options(3);
+  retarget::TrainOptions o = noisy(3);
   o.checkpoint_path = temp_path("resume.ckpt");
   std::atomic<bool> stop{false};
   o.stop = &stop;
@@ -278,7 +323,7 @@ TEST(Training, RefusesTooFewFilesAndImpossibleOptions) {
 }
 
 TEST(Training, NamedFilesAreHeldOutAndSpeedsAndShortClipsAddWindows) {
-  torch::set_num_threads(1);
+  retarget::set_cpu_threads(1);
   const motion::Motion reference = dog_gait("trot", 2);
   torch::manual_seed(1);
   retarget::AeModel m = retarget::make_model(tiny_spec(reference));
@@ -312,6 +357,9 @@ TEST(Training, NamedFilesAreHeldOutAndSpeedsAndShortClipsAddWindows) {
   EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
   o.test_files = {};
   o.speeds = {0};
+  EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
+  o.speeds = {1};
+  o.input_noise = -0.1;
   EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
 }
 

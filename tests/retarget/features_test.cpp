@@ -46,6 +46,34 @@ TEST(Features, RoundTripTheMannDogExactly) {
   EXPECT_LT(max_position_error(dog, back, motion::Space::World), 1e-4);
 }
 
+TEST(Features, KeepEveryJointsSignAcrossTheMannClipsAndTheirMirrors) {
+  // MANN's rig has local rotations far from the identity (the spine, the forelegs): signs taken
+  // around the identity flipped there, 10–45 times a clip. Around the species' references none
+  // do. The tail is left out: in D1_047z (frames 634–637) it spins 180° away from its mean within
+  // two frames, a capture glitch that takes any hemisphere's boundary with it.
+  REQUIRE_SHARED_DATA();
+  const motion::Motion reference = motion::normalise(motion::read_bvh(test::shared_file("mann-dog/bvh/D1_001_KAN01_001.bvh")));
+  const retarget::HeadingFrame frame = retarget::heading_frame_of(reference);
+  // Mirrored clips take their signs from the mirrored frame: with the original references MANN's
+  // mirrored head and shoulders flipped.
+  const std::vector<int> map = motion::mirror_map_from_names(reference.skeleton);
+  const int axis = motion::lateral_axis(reference.skeleton, map);
+  const retarget::HeadingFrame mirrored = retarget::mirror_heading_frame(frame, map, axis);
+  for (const char* clip : {"D1_047z_KAN01_004.bvh", "D1_ex04_KAN02_003.bvh", "D1_010_KAN01_004.bvh", "mirrored D1_001_KAN01_001.bvh"}) {
+    const bool mirror = std::string(clip).rfind("mirrored ", 0) == 0;
+    motion::Motion dog = motion::normalise(motion::read_bvh(test::shared_file(std::string("mann-dog/bvh/") + (clip + (mirror ? 9 : 0)))));
+    if (mirror) dog = motion::mirror(dog, map, axis);
+    const retarget::ClipFeatures f = retarget::clip_features(dog, all_joints(dog), mirror ? mirrored : frame);
+    for (int j = 0; j < dog.joint_count(); ++j) {
+      if (dog.skeleton.joints[j].name.rfind("Tail", 0) == 0) continue;
+      const torch::Tensor q = f.features.narrow(0, j * 8, 4);
+      const torch::Tensor step = (q.narrow(1, 1, q.size(1) - 1) - q.narrow(1, 0, q.size(1) - 1)).norm(2, 0);
+      // A flip moves the quaternion by nearly 2; 1 would be a 60° turn in 1/60 s.
+      EXPECT_LT(step.max().item<double>(), 1.0) << clip << ", joint " << dog.skeleton.joints[j].name;
+    }
+  }
+}
+
 TEST(Features, DoNotChangeWhenTheMotionTurns) {
   const motion::Motion walk = test::human_walk(1);
   const double angle = 0.7;
