@@ -48,7 +48,7 @@ motion::Quat heading_of(const motion::Quat& root_rotation, const HeadingFrame& f
 
 // Signs need no unrolling: the root's heading-free rotation is taken in the hemisphere of its
 // reference, and each other joint's local rotation in its reference's. (Around the identity, as
-// before, MANN's spine and forelegs flipped sign 10–45 times a clip: its rig's local rotations
+// before, MANN's spine and forelegs flipped sign up to 45 times a clip: its rig's local rotations
 // pass 180°.) Throws unless `frame` has a reference per joint.
 ClipFeatures clip_features(const motion::Motion& motion, const std::vector<int>& joints, const HeadingFrame& frame);
 

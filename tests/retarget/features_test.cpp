@@ -48,7 +48,7 @@ TEST(Features, RoundTripTheMannDogExactly) {
 
 TEST(Features, KeepEveryJointsSignAcrossTheMannClipsAndTheirMirrors) {
   // MANN's rig has local rotations far from the identity (the spine, the forelegs): signs taken
-  // around the identity flipped there, 10–45 times a clip. Around the species' references none
+  // around the identity flipped there, up to 45 times a clip. Around the species' references none
   // do. The tail is left out: in D1_047z (frames 634–637) it spins 180° away from its mean within
   // two frames, a capture glitch that takes any hemisphere's boundary with it.
   REQUIRE_SHARED_DATA();
