@@ -73,35 +73,56 @@ std::string minutes_seconds(double s) {
   return buf;
 }
 
-// Training (and validation) loss per epoch on a log scale.
-std::string curve_svg(const std::vector<retarget::EpochLog>& curve, const std::string& title) {
+// Training and validation loss per epoch on a log scale (left), the validation MPJPE on its own
+// log scale (right, % of height), and the epoch it chose.
+std::string curve_svg(const std::vector<retarget::EpochLog>& curve, int best_epoch, const std::string& title) {
   const double left = 60, top = 30, w = 520, h = 260;
-  metrics::Svg svg(left + w + 20, top + h + 50);
+  metrics::Svg svg(left + w + 60, top + h + 50);
   svg.text(left, 18, title, 13);
   if (curve.empty()) return svg.str();
-  double lo = 1e30, hi = 0;
-  for (const auto& e : curve)
+  auto decades = [](double lo, double hi) {
+    const double l0 = std::floor(std::log10(lo));
+    return std::pair{l0, std::max(l0 + 1, std::ceil(std::log10(hi)))};
+  };
+  double lo = 1e30, hi = 0, mlo = 1e30, mhi = 0;
+  for (const auto& e : curve) {
     for (double v : {e.train_loss, e.validation_loss})
       if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
-  const double l0 = std::floor(std::log10(lo)), l1 = std::max(l0 + 1, std::ceil(std::log10(hi)));
+    if (e.validation_mpjpe_percent > 0) mlo = std::min(mlo, e.validation_mpjpe_percent), mhi = std::max(mhi, e.validation_mpjpe_percent);
+  }
+  const auto [l0, l1] = decades(lo, hi);
+  const auto [m0, m1] = decades(std::min(mlo, 1.0), std::max(mhi, 1.0));
   const double epochs = curve.back().epoch;
   auto px = [&](double epoch) { return left + w * (epoch / std::max(1.0, epochs)); };
   auto py = [&](double v) { return top + h * (1 - (std::log10(v) - l0) / (l1 - l0)); };
+  auto pm = [&](double v) { return top + h * (1 - (std::log10(v) - m0) / (m1 - m0)); };
   svg.rect(left, top, w, h, "#f7f7f7");
   for (double d = l0; d <= l1; ++d) {
     svg.line(left, py(std::pow(10, d)), left + w, py(std::pow(10, d)), "#ddd");
     svg.text(left - 6, py(std::pow(10, d)) + 4, "1e" + std::to_string(static_cast<int>(d)), 10, "end");
   }
-  std::vector<std::pair<double, double>> train, validation;
+  for (double d = m0; d <= m1; ++d)
+    for (double f : {1.0, 2.0, 5.0})
+      if (d + std::log10(f) <= m1) {
+        char label[32];
+        std::snprintf(label, sizeof label, "%g %%", f * std::pow(10, d));
+        svg.text(left + w + 6, pm(f * std::pow(10, d)) + 4, label, 10, "start", "#2ca02c");
+      }
+  std::vector<std::pair<double, double>> train, validation, mpjpe;
   for (const auto& e : curve) {
     if (e.train_loss > 0) train.emplace_back(px(e.epoch), py(e.train_loss));
     if (e.validation_loss > 0) validation.emplace_back(px(e.epoch), py(e.validation_loss));
+    if (e.validation_mpjpe_percent > 0) mpjpe.emplace_back(px(e.epoch), pm(e.validation_mpjpe_percent));
   }
+  if (best_epoch > 0) svg.line(px(best_epoch), top, px(best_epoch), top + h, "#999");
   svg.polyline(train, "#1f77b4", 1.5);
   svg.polyline(validation, "#d62728", 1.5);
-  svg.text(left + w / 2, top + h + 34, "epoch (last " + std::to_string(curve.back().epoch) + ")", 11, "middle");
+  svg.polyline(mpjpe, "#2ca02c", 1.5);
+  svg.text(left + w / 2, top + h + 34, "epoch (last " + std::to_string(curve.back().epoch) + ", chosen " +
+           std::to_string(best_epoch) + ")", 11, "middle");
   svg.text(left + 8, top + 16, "training loss", 11, "start", "#1f77b4");
   svg.text(left + 8, top + 30, "validation loss", 11, "start", "#d62728");
+  svg.text(left + 8, top + 44, "validation MPJPE, % of height (right)", 11, "start", "#2ca02c");
   return svg.str();
 }
 
@@ -120,6 +141,14 @@ json error_json(const retarget::ReconstructionError& e) {
           {"effector_world_percent_height", pct(e.effector_world_m)}};
 }
 
+// Each modelled joint's pose error in cm, by name: where a reconstruction goes wrong.
+json joint_errors_json(const retarget::AeModel& model, const retarget::ReconstructionError& e) {
+  json j = json::object();
+  for (size_t k = 0; k < e.joint_m.size() && k < model.joints.size(); ++k)
+    j[model.spec.skeleton.joints[model.joints[k]].name] = std::round(e.joint_m[k] * 1e4) / 100;
+  return j;
+}
+
 std::string error_line(const std::string& name, const retarget::ReconstructionError& e) {
   char buf[400];
   std::snprintf(buf, sizeof buf,
@@ -136,7 +165,7 @@ struct TrainCommand {
   std::vector<std::string> dropped;
   FrameOptions frame;
   retarget::TrainOptions train;
-  int window = 64, kernel = 15, threads = 0;
+  int window = 64, kernel = retarget::NetworkConfig{}.kernel, threads = 0;
   double fps = 30;
   bool resume = false, no_mirror = false;
 };
@@ -149,6 +178,7 @@ struct ReconstructCommand {
 struct EvalCommand {
   std::string model, json_path;
   std::vector<std::string> inputs;
+  bool joints = false;
   FrameOptions frame;
 };
 
@@ -195,7 +225,7 @@ int run_train(TrainCommand& o) {
     std::string bar(filled, '#');
     bar.resize(width, '.');
     char val[48] = "";
-    if (p.validation_loss > 0) std::snprintf(val, sizeof val, " val %.4g", p.validation_loss);
+    if (p.validation_loss > 0) std::snprintf(val, sizeof val, " val %.4g (%.2f %%)", p.validation_loss, p.validation_mpjpe_percent);
     std::fprintf(stderr, "%sepoch %d/%s [%s] loss %.4g%s  %s elapsed, ETA %s%s", tty ? "\r" : "", p.epoch + 1,
                  p.planned_epochs ? std::to_string(p.planned_epochs).c_str() : "?", bar.c_str(), p.loss, val,
                  minutes_seconds(p.elapsed_s).c_str(), minutes_seconds(p.remaining_s).c_str(), tty ? "   " : "\n");
@@ -213,10 +243,12 @@ int run_train(TrainCommand& o) {
   std::error_code ignored;
   fs::remove(o.train.checkpoint_path, ignored);
   const std::string curve_path = o.curve.empty() ? o.out + ".curve.svg" : o.curve;
-  motion::write_file_atomic(curve_path, curve_svg(summary.curve, spec.species + " autoencoder: loss per epoch"));
-  std::fprintf(stderr, "train-ae: %d epochs, %lld steps in %s; best validation loss %.4g at epoch %d; wrote %s and %s\n",
-               model.record.epochs, model.record.steps, minutes_seconds(model.record.seconds).c_str(),
-               model.record.best_validation_loss, summary.best_epoch, o.out.c_str(), curve_path.c_str());
+  motion::write_file_atomic(curve_path, curve_svg(summary.curve, summary.best_epoch, spec.species + " autoencoder: losses and validation error per epoch"));
+  std::fprintf(stderr,
+               "train-ae: %d epochs, %lld steps in %s; chose epoch %d (validation MPJPE %.2f %% of height, loss %.4g); "
+               "wrote %s and %s\n",
+               model.record.epochs, model.record.steps, minutes_seconds(model.record.seconds).c_str(), summary.best_epoch,
+               model.record.best_validation_mpjpe_percent, model.record.best_validation_loss, o.out.c_str(), curve_path.c_str());
   for (const auto& [name, e] : summary.test_files) std::printf("test %s\n", error_line(name, e).c_str());
   std::printf("%s\n", error_line("test (all files)", summary.test).c_str());
   if (!o.json_path.empty()) {
@@ -232,6 +264,7 @@ int run_train(TrainCommand& o) {
     json curve = json::array();
     for (const auto& e : summary.curve)
       curve.push_back({{"epoch", e.epoch}, {"steps", e.steps}, {"train_loss", e.train_loss}, {"validation_loss", e.validation_loss},
+                       {"validation_mpjpe_percent", e.validation_mpjpe_percent},
                        {"seconds", e.seconds}, {"learning_rate", e.learning_rate}});
     j["curve"] = curve;
     motion::write_file_atomic(o.json_path, j.dump(2) + "\n");
@@ -268,6 +301,7 @@ Runner add_train_ae_command(CLI::App& app) {
   cmd->add_option("--validation", o->train.validation_files, "Files (by name) to hold out for choosing the epoch, instead of a random draw");
   cmd->add_option("--test", o->train.test_files, "Files (by name) to hold out for the test report, instead of a random draw");
   cmd->add_option("--input-noise", o->train.input_noise, "Denoising: Gaussian noise (in deviations) on the encoder's input while training")->capture_default_str();
+  cmd->add_option("--pose-jitter", o->train.pose_jitter_deg, "Pose augmentation: each training window's joints turned by N(0, this) degrees")->capture_default_str();
   cmd->add_option("--speeds", o->train.speeds, "Time-warp augmentation: speed factors each training clip is also played at")->delimiter(',')->capture_default_str();
   cmd->add_flag("--no-mirror", o->no_mirror, "Do not augment by mirroring left and right");
   o->frame.add_to(*cmd);
@@ -297,7 +331,8 @@ Runner add_eval_ae_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("eval-ae", "Reconstruction errors of a species' autoencoder on clips");
   cmd->add_option("--model", o->model, "Model file written by train-ae")->required();
   cmd->add_option("inputs", o->inputs, "BVH files or directories of the model's species")->required();
-  cmd->add_option("--json", o->json_path, "Write the errors as JSON");
+  cmd->add_option("--json", o->json_path, "Write the errors as JSON (each joint's too)");
+  cmd->add_flag("--joints", o->joints, "Also print each modelled joint's error over all files, worst first");
   o->frame.add_to(*cmd);
   return [o]() {
     retarget::set_cpu_threads(0);
@@ -316,6 +351,7 @@ Runner add_eval_ae_command(CLI::App& app) {
                                                                                                                : "unseen";
       std::printf("%s [%s]\n", error_line(f, e).c_str(), role);
       json j = error_json(e);
+      j["joints_cm"] = joint_errors_json(model, e);
       j["file"] = f;
       j["split"] = role;
       files.push_back(j);
@@ -323,8 +359,17 @@ Runner add_eval_ae_command(CLI::App& app) {
     }
     const retarget::ReconstructionError all = retarget::mean_error(errors);
     std::printf("%s\n", error_line("all files", all).c_str());
+    if (o->joints) {
+      std::vector<size_t> order(all.joint_m.size());
+      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return all.joint_m[a] > all.joint_m[b]; });
+      for (size_t k : order)
+        std::printf("  %-24s %6.2f cm (%.2f %%)\n", model.spec.skeleton.joints[model.joints[k]].name.c_str(),
+                    all.joint_m[k] * 100, all.percent(all.joint_m[k]));
+    }
     if (!o->json_path.empty()) {
       json j{{"model", o->model}, {"species", model.spec.species}, {"files", files}, {"all", error_json(all)}};
+      j["all"]["joints_cm"] = joint_errors_json(model, all);
       motion::write_file_atomic(o->json_path, j.dump(2) + "\n");
     }
     return kExitOk;

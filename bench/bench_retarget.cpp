@@ -29,6 +29,7 @@ retarget::AeModel model_for(const std::string& which) {
   const motion::Motion m = motion::normalise(motion::read_bvh(file));
   retarget::ModelSpec spec = retarget::spec_for(m, which);
   spec.network.channels = {8, 16, 32, 64};
+  spec.network.kernel = 15;  // SparsePoser's, so the figures compare with its implementation's
   torch::manual_seed(1);
   return retarget::make_model(spec);
 }

@@ -59,17 +59,22 @@ ReconstructionError reconstruction_error(const AeModel& model, const motion::Mot
   std::vector<int> effectors(model.plan.levels.back().joint.begin() + 1, model.plan.levels.back().joint.end());
   const motion::Poses a = motion::forward_kinematics(original), b = motion::forward_kinematics(decoded);
   double sums[2][2] = {{0, 0}, {0, 0}};  // [pose, world][joints, effectors]
+  std::vector<double> joint_sums(model.joints.size(), 0.0);
   for (int f = 0; f < e.frames; ++f) {
     const motion::Quat ha = motion::conjugate(heading_of(a.rotation(f, 0), model.spec.heading));
     const motion::Quat hb = motion::conjugate(heading_of(b.rotation(f, 0), model.spec.heading));
     auto add = [&](int j, int which) {
       const motion::Vec3 &pa = a.position(f, j), &pb = b.position(f, j);
-      sums[0][which] += (motion::rotate(ha, pa - a.position(f, 0)) - motion::rotate(hb, pb - b.position(f, 0))).norm();
+      const double pose = (motion::rotate(ha, pa - a.position(f, 0)) - motion::rotate(hb, pb - b.position(f, 0))).norm();
+      sums[0][which] += pose;
       sums[1][which] += (pa - pb).norm();
+      return pose;
     };
-    for (int j : model.joints) add(j, 0);
+    for (size_t k = 0; k < model.joints.size(); ++k) joint_sums[k] += add(model.joints[k], 0);
     for (int j : effectors) add(j, 1);
   }
+  e.joint_m.resize(joint_sums.size());
+  for (size_t k = 0; k < joint_sums.size(); ++k) e.joint_m[k] = joint_sums[k] / std::max(1, e.frames);
   const double joint_frames = static_cast<double>(e.frames) * model.joints.size();
   const double effector_frames = std::max(1.0, static_cast<double>(e.frames) * effectors.size());
   e.mpjpe_m = sums[0][0] / joint_frames, e.mpjpe_world_m = sums[1][0] / joint_frames;
@@ -100,9 +105,12 @@ ReconstructionError mean_error(const std::vector<ReconstructionError>& errors) {
     m.mpjpe_world_m += e.mpjpe_world_m * e.frames;
     m.effector_m += e.effector_m * e.frames;
     m.effector_world_m += e.effector_world_m * e.frames;
+    if (m.joint_m.size() < e.joint_m.size()) m.joint_m.resize(e.joint_m.size(), 0.0);
+    for (size_t k = 0; k < e.joint_m.size(); ++k) m.joint_m[k] += e.joint_m[k] * e.frames;
   }
   if (m.frames == 0) return m;
   const double n = m.frames;
+  for (double& j : m.joint_m) j /= n;
   m.height_m = height / n, m.mpjpe_m /= n, m.mpjpe_world_m /= n, m.effector_m /= n, m.effector_world_m /= n;
   return m;
 }

@@ -30,6 +30,7 @@ struct ReconstructionError {
   double height_m = 0;  // body_height_m of the original, the scale of the percentages
   double mpjpe_m = 0, mpjpe_world_m = 0;
   double effector_m = 0, effector_world_m = 0;
+  std::vector<double> joint_m;  // pose error of each modelled joint (model.joints' order), metres
   double percent(double metres) const { return height_m > 0 ? 100 * metres / height_m : 0; }
 };
 ReconstructionError reconstruction_error(const AeModel& model, const motion::Motion& original, const motion::Motion& decoded);

@@ -122,13 +122,17 @@ class FoldTaps : public torch::autograd::Function<FoldTaps> {
     torch::Tensor gw = torch::empty({O, I, K}, g.options());
     const float* src = g.data_ptr<float>();
     float* dst = gw.data_ptr<float>();
+    // Each term as an offset from phase 0's taps of (o, i): phase r's are r × I × taps further.
+    std::vector<Terms> offsets(K);
+    for (int64_t k = 0; k < K; ++k)
+      for (const auto& [rt, c] : columns[k]) offsets[k].emplace_back((rt / taps) * I * taps + rt % taps, c);
     at::parallel_for(0, O * I, 256, [&](int64_t begin, int64_t end) {
       for (int64_t oi = begin; oi < end; ++oi) {
         const int64_t o = oi / I, i = oi % I;
-        const float* phase[2] = {src + ((o * 2) * I + i) * taps, src + ((o * 2 + 1) * I + i) * taps};
+        const float* base = src + ((o * 2) * I + i) * taps;
         for (int64_t k = 0; k < K; ++k) {
           float sum = 0;
-          for (const auto& [rt, c] : columns[k]) sum += c * phase[rt / taps][rt % taps];
+          for (const auto& [offset, c] : offsets[k]) sum += c * base[offset];
           dst[oi * K + k] = sum;
         }
       }
@@ -178,14 +182,17 @@ torch::Tensor input_gradient(const torch::Tensor& gy, const torch::Tensor& xp, c
   return gx;
 }
 
-// Gradient of an unpadded conv1d's weights. Up to 32 output frames (or strided) it is fastest as
-// a forward convolution with batch and channels swapped (the output gradient as the kernel,
-// dilated by the stride); longer, oneDNN's own backward is.
-torch::Tensor weight_gradient(const torch::Tensor& gy, const torch::Tensor& x, const torch::Tensor& weight, int64_t stride) {
+// Gradient of an unpadded conv1d's weights, x being the padded input xp at the block's gathered
+// channels. Up to 32 output frames (or strided) it is fastest as a forward convolution with batch
+// and channels swapped (the output gradient as the kernel, dilated by the stride), x gathered
+// straight into that layout (one copy, not a gather and a transpose); longer, oneDNN's own backward is.
+torch::Tensor weight_gradient(const torch::Tensor& gy, const torch::Tensor& xp, const torch::Tensor& gather,
+                              const torch::Tensor& weight, int64_t stride) {
   if (gy.size(2) > 32 && stride == 1)
-    return std::get<1>(torch::convolution_backward(gy, x, weight, c10::nullopt, {stride}, {0}, {1}, false, {0}, 1,
-                                                   {false, true, false}));
-  const torch::Tensor g = onednn_conv1d(x.transpose(0, 1), gy.transpose(0, 1), 1, stride);  // [in, out, ≥ K]
+    return std::get<1>(torch::convolution_backward(gy, gathered(xp, gather), weight, c10::nullopt, {stride}, {0}, {1}, false,
+                                                   {0}, 1, {false, true, false}));
+  const torch::Tensor xt = gather.numel() == 0 ? xp.transpose(0, 1).contiguous() : xp.transpose(0, 1).index_select(0, gather);
+  const torch::Tensor g = onednn_conv1d(xt, gy.transpose(0, 1), 1, stride);  // [in, out, ≥ K]
   return g.narrow(2, 0, weight.size(2)).transpose(0, 1).contiguous();
 }
 
@@ -228,11 +235,12 @@ class BlockConv : public torch::autograd::Function<BlockConv> {
     int64_t row = 0;
     for (size_t b = 0; b < blocks; ++b) {
       const torch::Tensor& w = saved[b + 1];
-      const torch::Tensor gyb = gy.narrow(1, row, w.size(0)), xb = gathered(xp, gathers[b]);
+      const torch::Tensor gyb = gy.narrow(1, row, w.size(0));
       row += w.size(0);
-      out[b + 1] = weight_gradient(gyb, xb, w, stride);
+      out[b + 1] = weight_gradient(gyb, xp, gathers[b], w, stride);
       if (!need_x) continue;
-      const torch::Tensor gxb = input_gradient(gyb, xb, w, stride, pad, frames);
+      // Only the strided path reads the block's input (oneDNN's backward wants its shape).
+      const torch::Tensor gxb = input_gradient(gyb, stride > 1 ? gathered(xp, gathers[b]) : xp, w, stride, pad, frames);
       if (gathers[b].numel() == 0 && blocks == 1) out[0] = gxb;
       else {
         if (!out[0].defined()) out[0] = torch::zeros({xp.size(0), channels, frames}, xp.options());

@@ -95,6 +95,7 @@ json record_json(const TrainingRecord& r) {
           {"seconds", r.seconds},
           {"seed", r.seed},
           {"best_validation_loss", r.best_validation_loss},
+          {"best_validation_mpjpe_percent", r.best_validation_mpjpe_percent},
           {"train_files", r.train_files},
           {"validation_files", r.validation_files},
           {"test_files", r.test_files}};
@@ -107,6 +108,7 @@ TrainingRecord record_from_json(const json& j) {
   r.seconds = j.at("seconds").get<double>();
   r.seed = j.at("seed").get<unsigned long long>();
   r.best_validation_loss = j.at("best_validation_loss").get<double>();
+  r.best_validation_mpjpe_percent = j.at("best_validation_mpjpe_percent").get<double>();
   r.train_files = j.at("train_files").get<std::vector<std::string>>();
   r.validation_files = j.at("validation_files").get<std::vector<std::string>>();
   r.test_files = j.at("test_files").get<std::vector<std::string>>();

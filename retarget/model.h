@@ -31,7 +31,7 @@ struct TrainingRecord {
   int epochs = 0;
   double seconds = 0;
   unsigned long long seed = 0;
-  double best_validation_loss = 0;
+  double best_validation_loss = 0, best_validation_mpjpe_percent = 0;  // at the best epoch
   std::vector<std::string> train_files, validation_files, test_files;
 };
 
@@ -52,9 +52,10 @@ struct CheckpointState {
   std::map<std::string, torch::Tensor> tensors;
 };
 
+// 4: the record keeps the best epoch's validation MPJPE (the epoch is chosen by it);
 // 3: every joint's sign from its own reference rotation (2: from its parent's rotation);
 // 2: the decoder's upsampled signal continues its end frames (1 zero-padded it).
-constexpr int kModelFileVersion = 3;
+constexpr int kModelFileVersion = 4;
 
 // Writes atomically. The checkpoint state is optional.
 void save_model(const std::string& path, const AeModel& model, const CheckpointState* checkpoint = nullptr);

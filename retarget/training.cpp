@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 
 #include "motion/edit.h"
@@ -77,7 +78,23 @@ struct ClipData {
   torch::Tensor features, mirrored;  // [C, F]; mirrored undefined when the creature has no sides
   torch::Tensor offsets;
   int frames = 0;
+  // The clip and its mirror image as motions, kept for pose jitter only (empty otherwise).
+  std::optional<motion::Motion> motion, mirrored_motion;
 };
+
+// `frames` frames of `clip` from `start`, every joint below the root turned by its own small
+// rotation (about a random axis, by N(0, sigma) radians), the same all window long: postures the
+// clips do not hold, from one walk a dog that carries its head a little lower or higher.
+motion::Motion jittered_window(const motion::Motion& clip, int start, int frames, double sigma_rad, std::mt19937_64& rng) {
+  motion::Motion w = motion::crop(clip, start, start + frames);
+  std::normal_distribution<double> normal(0, 1);
+  for (int j = 1; j < w.joint_count(); ++j) {
+    motion::Vec3 axis(normal(rng), normal(rng), normal(rng));
+    const motion::Quat turn = motion::from_angle_axis(sigma_rad * normal(rng), axis.normalized());
+    for (int f = 0; f < w.frame_count(); ++f) w.rotation(f, j) = motion::mul(w.rotation(f, j), turn);
+  }
+  return w;
+}
 
 struct Window {
   int clip = 0, start = 0;
@@ -132,6 +149,7 @@ class Trainer {
     if (!(o.learning_rate > 0) || o.weight_decay < 0 || o.root_weight < 0 || o.fk_weight < 0)
       throw motion::Error("train-ae: learning rate must be positive and the weights not negative");
     if (!(o.input_noise >= 0 && o.input_noise <= 10)) throw motion::Error("train-ae: --input-noise must be within 0..10 deviations");
+    if (!(o.pose_jitter_deg >= 0 && o.pose_jitter_deg <= 45)) throw motion::Error("train-ae: --pose-jitter must be within 0..45 degrees");
     if (o.speeds.empty()) throw motion::Error("train-ae: --speeds needs at least one factor (1 trains on the clips as they are)");
     for (double s : o.speeds)
       if (!(s >= 0.25 && s <= 4)) throw motion::Error("train-ae: --speeds: factor " + std::to_string(s) + " is outside 0.25..4");
@@ -182,15 +200,19 @@ class Trainer {
           TrainProgress p{epoch_, planned_epochs_, batch_ + 1, batches, epoch_loss_ / epoch_batches_, last_validation_,
                           elapsed(), 0};
           p.remaining_s = remaining(elapsed(), batches, epoch_began);
+          p.validation_mpjpe_percent = curve_.empty() ? 0 : curve_.back().validation_mpjpe_percent;
           progress(p);
         }
       }
       if (batch_ < batches) break;  // stopped or out of time mid-epoch
       EpochLog log{epoch_ + 1, adam_.steps(), epoch_loss_ / std::max(1, epoch_batches_), 0, elapsed(), learning_rate(batches)};
       log.validation_loss = validation_loss(validation);
+      log.validation_mpjpe_percent = validation_mpjpe_percent();
       last_validation_ = log.validation_loss;
       curve_.push_back(log);
-      if (best_epoch_ == 0 || log.validation_loss < best_validation_) keep_best(log);
+      // Chosen by the error reported, not the loss: the loss weighs rotations that FK hides and
+      // the root's channels ten times, and a flat loss can hide a falling error.
+      if (best_epoch_ == 0 || log.validation_mpjpe_percent < best_validation_) keep_best(log);
       if (o_.minutes > 0) plan_epochs(std::chrono::duration<double>(Clock::now() - epoch_began).count(), elapsed());
       ++epoch_, batch_ = 0, epoch_loss_ = 0, epoch_batches_ = 0;
       if (!o_.checkpoint_path.empty() && std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > 30) {
@@ -239,12 +261,20 @@ class Trainer {
 
   // A clip shorter than the window holds its last frame to fill it, as reconstruct_features does:
   // CMU's run and jog clips are 1.2–1.5 s, and would otherwise never be trained on.
-  ClipData data_of(const motion::Motion& clip, bool with_mirror) const {
+  ClipData data_of(const motion::Motion& clip, bool with_mirror, bool training) const {
     ClipData d;
     const ClipFeatures f = clip_features(clip, model_.joints, model_.spec.heading);
     d.features = hold_last_frame(f.features, window_), d.offsets = f.offsets, d.frames = static_cast<int>(d.features.size(1));
-    if (with_mirror)
-      d.mirrored = hold_last_frame(clip_features(motion::mirror(clip, mirror_map_, lateral_axis_), model_.joints, mirrored_heading_).features, window_);
+    motion::Motion mirrored;
+    if (with_mirror) {
+      mirrored = motion::mirror(clip, mirror_map_, lateral_axis_);
+      d.mirrored = hold_last_frame(clip_features(mirrored, model_.joints, mirrored_heading_).features, window_);
+    }
+    // Jitter needs the motions; a clip shorter than a window (held last frame) goes unjittered.
+    if (training && o_.pose_jitter_deg > 0 && clip.frame_count() >= window_) {
+      d.motion = clip;
+      if (with_mirror) d.mirrored_motion = std::move(mirrored);
+    }
     return d;
   }
 
@@ -271,8 +301,8 @@ class Trainer {
       }
     }
     for (int i : split.train)
-      for (double speed : o_.speeds) train_.push_back(data_of(at_speed(clips_[i].motion, speed), mirror));
-    for (int i : split.validation) validation_.push_back(data_of(clips_[i].motion, false));
+      for (double speed : o_.speeds) train_.push_back(data_of(at_speed(clips_[i].motion, speed), mirror, true));
+    for (int i : split.validation) validation_.push_back(data_of(clips_[i].motion, false, false));
     auto names = [&](const std::vector<int>& ids) {
       std::vector<std::string> out;
       for (int i : ids) out.push_back(clips_[i].name);
@@ -281,7 +311,7 @@ class Trainer {
     model_.record.train_files = names(split.train);
     model_.record.validation_files = names(split.validation);
     model_.record.test_files = names(split.test);
-    test_ = split.test;
+    test_ = split.test, validation_files_ = split.validation;
   }
 
   void start(const Split& split) {
@@ -323,10 +353,11 @@ class Trainer {
     epoch_ = s.at("epoch"), batch_ = s.at("batch"), planned_epochs_ = s.at("planned_epochs");
     epoch_loss_ = s.at("epoch_loss"), epoch_batches_ = s.at("epoch_batches");
     best_epoch_ = s.at("best_epoch"), best_validation_ = s.at("best_validation");
+    best_validation_loss_ = s.at("best_validation_loss");
     last_validation_ = s.at("last_validation"), elapsed_before_ = s.at("elapsed_s");
     for (const json& e : s.at("curve"))
       curve_.push_back({e.at(0).get<int>(), e.at(1).get<long long>(), e.at(2).get<double>(), e.at(3).get<double>(),
-                        e.at(4).get<double>(), e.at(5).get<double>()});
+                        e.at(4).get<double>(), e.at(5).get<double>(), e.at(6).get<double>()});
     adam_.load(state.tensors, s.at("steps").get<long long>());
     for (const auto& [name, t] : state.tensors)
       if (name.rfind("best.", 0) == 0) best_[name.substr(5)] = t;
@@ -335,10 +366,12 @@ class Trainer {
   void checkpoint(double elapsed_s) {
     CheckpointState state;
     json curve = json::array();
-    for (const EpochLog& e : curve_) curve.push_back({e.epoch, e.steps, e.train_loss, e.validation_loss, e.seconds, e.learning_rate});
+    for (const EpochLog& e : curve_)
+      curve.push_back({e.epoch, e.steps, e.train_loss, e.validation_loss, e.seconds, e.learning_rate, e.validation_mpjpe_percent});
     state.json = json{{"epoch", epoch_}, {"batch", batch_}, {"planned_epochs", planned_epochs_},
                       {"epoch_loss", epoch_loss_}, {"epoch_batches", epoch_batches_}, {"best_epoch", best_epoch_},
-                      {"best_validation", best_validation_}, {"last_validation", last_validation_},
+                      {"best_validation", best_validation_}, {"best_validation_loss", best_validation_loss_},
+                      {"last_validation", last_validation_},
                       {"elapsed_s", elapsed_s}, {"steps", adam_.steps()}, {"curve", curve}}
                      .dump();
     adam_.save(state.tensors);
@@ -348,7 +381,7 @@ class Trainer {
   }
 
   void keep_best(const EpochLog& log) {
-    best_epoch_ = log.epoch, best_validation_ = log.validation_loss;
+    best_epoch_ = log.epoch, best_validation_ = log.validation_mpjpe_percent, best_validation_loss_ = log.validation_loss;
     for (const auto& p : model_.net->named_parameters()) best_[p.key()] = p.value().detach().clone();
   }
 
@@ -359,7 +392,8 @@ class Trainer {
       for (const auto& [name, t] : best_) params[name].copy_(t);
     }
     model_.record.steps = adam_.steps(), model_.record.epochs = epoch_, model_.record.seconds = elapsed_s;
-    model_.record.best_validation_loss = best_validation_;
+    model_.record.best_validation_loss = best_validation_loss_;
+    model_.record.best_validation_mpjpe_percent = best_validation_;
     summary.curve = curve_;
     summary.best_epoch = best_epoch_;
     if (summary.interrupted) return;
@@ -379,15 +413,32 @@ class Trainer {
                   torch::Tensor& x, torch::Tensor& offsets) const {
     std::vector<torch::Tensor> xs, os;
     std::uniform_real_distribution<double> unit(0, 1);
+    // Jitter draws from a generator of its own (seeded from a copy of `rng`, which it leaves as
+    // it is), so turning it on changes no window's start or mirroring.
+    std::optional<std::mt19937_64> jitter_rng;
+    if (rng && o_.pose_jitter_deg > 0) {
+      std::mt19937_64 copy = *rng;
+      std::seed_seq seq{static_cast<uint32_t>(copy()), static_cast<uint32_t>(copy()), 0x9e37u};
+      jitter_rng.emplace(seq);
+    }
     for (const Window& w : windows) {
       const ClipData& c = clips[w.clip];
       int start = w.start;
       const torch::Tensor* source = &c.features;
+      bool mirrored = false;
       if (rng) {
         start = std::min(c.frames - window_, start + static_cast<int>(unit(*rng) * o_.stride_frames));
-        if (c.mirrored.defined() && unit(*rng) < 0.5) source = &c.mirrored;
+        if (c.mirrored.defined() && unit(*rng) < 0.5) source = &c.mirrored, mirrored = true;
       }
-      xs.push_back(source->narrow(1, start, window_));
+      if (jitter_rng && c.motion) {
+        // One frame past the window where there is one: its last frame's travel is the step to it.
+        const motion::Motion& clip = mirrored ? *c.mirrored_motion : *c.motion;
+        const int frames = std::min(window_ + 1, clip.frame_count() - start);
+        const motion::Motion w = jittered_window(clip, start, frames, o_.pose_jitter_deg * M_PI / 180, *jitter_rng);
+        xs.push_back(clip_features(w, model_.joints, mirrored ? mirrored_heading_ : model_.spec.heading).features.narrow(1, 0, window_));
+      } else {
+        xs.push_back(source->narrow(1, start, window_));
+      }
       os.push_back(c.offsets);
     }
     x = torch::stack(xs);
@@ -431,6 +482,15 @@ class Trainer {
     return sum / count;
   }
 
+  // Frame-weighted MPJPE of the validation clips, each reconstructed whole as `reconstruct` does.
+  double validation_mpjpe_percent() const {
+    std::vector<ReconstructionError> errors;
+    for (int i : validation_files_)
+      errors.push_back(reconstruction_error(model_, clips_[i].motion, reconstruct(model_, clips_[i].motion)));
+    const ReconstructionError e = mean_error(errors);
+    return e.percent(e.mpjpe_m);
+  }
+
   AeModel& model_;
   const std::vector<TrainClip>& clips_;
   const TrainOptions& o_;
@@ -443,9 +503,10 @@ class Trainer {
   int lateral_axis_ = 0;
   HeadingFrame mirrored_heading_;  // signs for mirrored clips (mirror_heading_frame)
   std::vector<ClipData> train_, validation_;
-  std::vector<int> test_;
+  std::vector<int> test_, validation_files_;
   int epoch_ = 0, batch_ = 0, planned_epochs_ = 0, epoch_batches_ = 0, best_epoch_ = 0;
-  double epoch_loss_ = 0, best_validation_ = 0, last_validation_ = 0, elapsed_before_ = 0;
+  double epoch_loss_ = 0, last_validation_ = 0, elapsed_before_ = 0;
+  double best_validation_ = 0, best_validation_loss_ = 0;  // the best epoch's validation MPJPE (%) and loss
   std::vector<EpochLog> curve_;
   std::map<std::string, torch::Tensor> best_;
 };

@@ -1,5 +1,6 @@
 // Training a species' autoencoder on its clips: split by file, windows with mirror
-// augmentation, AdamW, validation each epoch (the best epoch is kept), the test set reported.
+// augmentation, AdamW, validation each epoch (the epoch of least validation MPJPE is kept), the
+// test set reported.
 #pragma once
 #include <atomic>
 #include <functional>
@@ -36,6 +37,9 @@ struct TrainOptions {
   // Denoising: Gaussian noise of this many deviations on the encoder's input (the target stays
   // clean), so a dozen clips are not simply memorised; 0: off.
   double input_noise = 0;
+  // Pose augmentation: each training window has every joint below the root turned by its own
+  // fixed rotation of N(0, this) degrees, so postures between and beside the clips' are seen; 0: off.
+  double pose_jitter_deg = 0;
   std::string checkpoint_path;  // written atomically after every epoch and on a stop; "" for none
   const std::atomic<bool>* stop = nullptr;  // set (by a signal handler) to stop after the current step
 };
@@ -44,6 +48,7 @@ struct EpochLog {
   int epoch = 0;
   long long steps = 0;
   double train_loss = 0, validation_loss = 0, seconds = 0, learning_rate = 0;
+  double validation_mpjpe_percent = 0;  // the validation clips reconstructed whole; it chooses the epoch
 };
 
 struct TrainProgress {
@@ -51,13 +56,14 @@ struct TrainProgress {
   int batch = 0, batches = 0;
   double loss = 0, validation_loss = 0;  // running mean of this epoch; last validation (0: none yet)
   double elapsed_s = 0, remaining_s = 0;
+  double validation_mpjpe_percent = 0;   // last validation's
 };
 
 struct TrainSummary {
   std::vector<EpochLog> curve;
   bool interrupted = false;   // stopped by `stop`: the checkpoint holds the state to resume from
   bool resumed = false;
-  int best_epoch = 0;
+  int best_epoch = 0;  // lowest validation MPJPE
   int train_windows = 0;
   ReconstructionError test;   // over the test files, with the best epoch's weights
   std::vector<std::pair<std::string, ReconstructionError>> test_files;

@@ -44,7 +44,7 @@ if(TARGET puppetry_retarget)
   gtest_discover_tests(retarget_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
   add_executable(cli_ae_tests app/cli_autoencoder_test.cpp)
-  target_link_libraries(cli_ae_tests PRIVATE puppetry::motion GTest::gtest_main)
+  target_link_libraries(cli_ae_tests PRIVATE puppetry::motion nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(cli_ae_tests PRIVATE PUPPETRY_BIN="$<TARGET_FILE:puppetry>")
   add_dependencies(cli_ae_tests puppetry puppetry-ae)
   gtest_discover_tests(cli_ae_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")

@@ -1,6 +1,8 @@
 // End to end: train-ae, reconstruct and eval-ae, their files, their errors and a Ctrl-C.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "cli.h"
 #include "motion/bvh.h"
 #include "motion/file_io.h"
@@ -47,11 +49,22 @@ TEST_F(CliAutoencoder, TrainsReconstructsAndEvaluates) {
   EXPECT_EQ(decoded.joint_count(), 21);
   EXPECT_NEAR(decoded.fps(), 30, 1e-6);
 
-  r = run("eval-ae --model " + model + " " + dir_ + " --json " + eval);
+  r = run("eval-ae --model " + model + " " + dir_ + " --joints --json " + eval);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("all files: MPJPE"), std::string::npos);
   EXPECT_NE(r.out.find("[test]"), std::string::npos) << "eval-ae says which files the model was tested on";
-  EXPECT_NE(puppetry::motion::read_file(eval).find("\"split\""), std::string::npos);
+  const nlohmann::json errors = nlohmann::json::parse(puppetry::motion::read_file(eval));
+  EXPECT_EQ(errors.at("files").size(), 4u);
+  EXPECT_TRUE(errors.at("files").at(0).contains("split"));
+  // Each joint's error, by name, and their mean is the MPJPE (to the 0.01 cm they are rounded to).
+  const nlohmann::json& joints = errors.at("all").at("joints_cm");
+  ASSERT_EQ(joints.size(), 21u);
+  double sum = 0;
+  for (const auto& [name, cm] : joints.items()) {
+    sum += cm.get<double>();
+    EXPECT_NE(r.out.find("  " + name + " "), std::string::npos) << "--joints prints " << name;
+  }
+  EXPECT_NEAR(sum / 21, errors.at("all").at("mpjpe_cm").get<double>(), 0.01);
   for (const std::string& f : {model, model + ".curve.svg", json, out, eval}) fs::remove(f);
 }
 

@@ -1,6 +1,7 @@
 // The skeleton-aware layers, the network, its model file and its training.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -259,6 +260,21 @@ TEST(Training, ATinyConfigurationLearnsTenfoldWithinMinutes) {
   EXPECT_EQ(m.record.train_files.size() + m.record.validation_files.size() + m.record.test_files.size(), clips.size());
   EXPECT_EQ(s.test_files.size(), m.record.test_files.size());
   EXPECT_GT(s.test.frames, 0);
+
+  // The epoch kept is the one of least validation MPJPE, and the model holds its weights: its
+  // validation clips reconstruct to that error again.
+  const auto chosen = std::min_element(s.curve.begin(), s.curve.end(), [](const auto& a, const auto& b) {
+    return a.validation_mpjpe_percent < b.validation_mpjpe_percent;
+  });
+  EXPECT_EQ(s.best_epoch, chosen->epoch);
+  EXPECT_GT(s.curve.front().validation_mpjpe_percent, 1.5 * chosen->validation_mpjpe_percent);
+  EXPECT_DOUBLE_EQ(m.record.best_validation_mpjpe_percent, chosen->validation_mpjpe_percent);
+  std::vector<retarget::ReconstructionError> validation;
+  for (const retarget::TrainClip& c : clips)
+    if (std::count(m.record.validation_files.begin(), m.record.validation_files.end(), c.name))
+      validation.push_back(retarget::reconstruction_error(m, c.motion, retarget::reconstruct(m, c.motion)));
+  const retarget::ReconstructionError again = retarget::mean_error(validation);
+  EXPECT_NEAR(again.percent(again.mpjpe_m), chosen->validation_mpjpe_percent, 1e-9);
 }
 
 TEST(Training, TheSameSeedGivesIdenticalWeightsAndAResumeCarriesOnExactly) {
@@ -273,10 +289,11 @@ TEST(Training, TheSameSeedGivesIdenticalWeightsAndAResumeCarriesOnExactly) {
     for (const auto& p : m.net->parameters()) w.push_back(p.detach().flatten());
     return torch::cat(w);
   };
-  // With input noise, whose draws must follow the seed and the step too.
+  // With input noise and pose jitter, whose draws must follow the seed and the step too.
   auto noisy = [](int epochs) {
     retarget::TrainOptions o = tiny_options(epochs);
     o.input_noise = 0.1;
+    o.pose_jitter_deg = 5;
     return o;
   };
   retarget::AeModel a = fresh(), b = fresh(), clean = fresh();
@@ -361,6 +378,33 @@ TEST(Training, NamedFilesAreHeldOutAndSpeedsAndShortClipsAddWindows) {
   o.speeds = {1};
   o.input_noise = -0.1;
   EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
+  o.input_noise = 0;
+  o.pose_jitter_deg = 90;
+  EXPECT_THROW(retarget::train_autoencoder(m, clips, o), motion::Error);
+}
+
+TEST(Training, PoseJitterRebuildsEachWindowsFeaturesExactly) {
+  // Jittered windows are cut from the motions and their features made anew (a frame past the
+  // window for its last step): turned by next to nothing, they must train as the stored ones do.
+  retarget::set_cpu_threads(1);
+  const motion::Motion reference = dog_gait("trot", 2);
+  auto trained = [&](double jitter_deg) {
+    torch::manual_seed(1);
+    retarget::AeModel m = retarget::make_model(tiny_spec(reference));
+    retarget::TrainOptions o = tiny_options(2);
+    o.pose_jitter_deg = jitter_deg;
+    retarget::train_autoencoder(m, dog_clips(m), o);
+    std::vector<torch::Tensor> w;
+    for (const auto& p : m.net->parameters()) w.push_back(p.detach().flatten());
+    return torch::cat(w);
+  };
+  const torch::Tensor plain = trained(0), barely = trained(1e-9), jittered = trained(5);
+  // Float rounding of the rebuilt features, through AdamW's normalised steps, moves weights by
+  // about 2e-5; 5° of jitter, by a hundred times more.
+  const double rounding = (plain - barely).abs().max().item<double>(), real = (plain - jittered).abs().max().item<double>();
+  std::printf("weights moved by %.3g (1e-9 degrees of jitter) and %.3g (5 degrees)\n", rounding, real);
+  EXPECT_LT(rounding, 1e-4);
+  EXPECT_GT(real, 100 * rounding);
 }
 
 }  // namespace
