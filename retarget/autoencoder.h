@@ -20,7 +20,7 @@ constexpr int kOffsetChannels = 3;
 struct NetworkConfig {
   std::vector<int> channels;  // per level, channels[0] = 8; empty: min(8 · 2^level, 64)
   // 7, not SparsePoser's 15: on both MANN and CMU, 7 generalised better in 15 minutes
-  // (dog validation loss 2.2 against 5.7), at half the cost.
+  // (dog validation loss 2.2 against 5.7), with under half the taps.
   int kernel = 7;
   int downsample_levels = 3;  // levels that halve the frames (the first ones); the rest keep them
 };

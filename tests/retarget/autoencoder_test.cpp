@@ -235,6 +235,13 @@ TEST(AdamW, StepsAsTorchsAdamWDoes) {
   EXPECT_GT((ours->weight - initial).abs().max().item<double>(), 0.05);  // four steps of about lr each
 }
 
+// Every parameter of a model, flattened into one tensor.
+torch::Tensor weights(const retarget::AeModel& m) {
+  std::vector<torch::Tensor> w;
+  for (const auto& p : m.net->parameters()) w.push_back(p.detach().flatten());
+  return torch::cat(w);
+}
+
 retarget::TrainOptions tiny_options(int epochs) {
   retarget::TrainOptions o;
   o.epochs = epochs;
@@ -283,11 +290,6 @@ TEST(Training, TheSameSeedGivesIdenticalWeightsAndAResumeCarriesOnExactly) {
   auto fresh = [&] {
     torch::manual_seed(1);
     return retarget::make_model(tiny_spec(reference));
-  };
-  auto weights = [](const retarget::AeModel& m) {
-    std::vector<torch::Tensor> w;
-    for (const auto& p : m.net->parameters()) w.push_back(p.detach().flatten());
-    return torch::cat(w);
   };
   // With input noise and pose jitter, whose draws must follow the seed and the step too.
   auto noisy = [](int epochs) {
@@ -394,9 +396,7 @@ TEST(Training, PoseJitterRebuildsEachWindowsFeaturesExactly) {
     retarget::TrainOptions o = tiny_options(2);
     o.pose_jitter_deg = jitter_deg;
     retarget::train_autoencoder(m, dog_clips(m), o);
-    std::vector<torch::Tensor> w;
-    for (const auto& p : m.net->parameters()) w.push_back(p.detach().flatten());
-    return torch::cat(w);
+    return weights(m);
   };
   const torch::Tensor plain = trained(0), barely = trained(1e-9), jittered = trained(5);
   // Float rounding of the rebuilt features, through AdamW's normalised steps, moves weights by
