@@ -138,7 +138,17 @@ json error_json(const retarget::ReconstructionError& e) {
           {"effector_cm", cm(e.effector_m)},
           {"effector_percent_height", pct(e.effector_m)},
           {"effector_world_cm", cm(e.effector_world_m)},
-          {"effector_world_percent_height", pct(e.effector_world_m)}};
+          {"effector_world_percent_height", pct(e.effector_world_m)},
+          {"inferred_cm", cm(e.inferred_m)},
+          {"inferred_percent_height", pct(e.inferred_m)}};
+}
+
+// The pinned errors (what reconstruct writes), with the network's alone under "network".
+json error_json(const retarget::ClipErrors& e) {
+  json j = error_json(e.pinned);
+  j["network"] = error_json(e.network);
+  j["mean_pose_pinned"] = error_json(e.mean_pose);
+  return j;
 }
 
 // Each modelled joint's pose error in cm, by name: where a reconstruction goes wrong.
@@ -152,11 +162,24 @@ json joint_errors_json(const retarget::AeModel& model, const retarget::Reconstru
 std::string error_line(const std::string& name, const retarget::ReconstructionError& e) {
   char buf[400];
   std::snprintf(buf, sizeof buf,
-                "%s: MPJPE %.2f cm (%.2f %% of height), world %.2f cm (%.2f %%); end effectors %.2f cm (%.2f %%), "
-                "world %.2f cm (%.2f %%); %d frames",
-                name.c_str(), e.mpjpe_m * 100, e.percent(e.mpjpe_m), e.mpjpe_world_m * 100, e.percent(e.mpjpe_world_m),
-                e.effector_m * 100, e.percent(e.effector_m), e.effector_world_m * 100, e.percent(e.effector_world_m), e.frames);
+                "%s: MPJPE %.2f cm (%.2f %% of height), inferred joints %.2f cm (%.2f %%), world %.2f cm (%.2f %%); "
+                "end effectors %.2f cm (%.2f %%), world %.2f cm (%.2f %%); %d frames",
+                name.c_str(), e.mpjpe_m * 100, e.percent(e.mpjpe_m), e.inferred_m * 100, e.percent(e.inferred_m),
+                e.mpjpe_world_m * 100, e.percent(e.mpjpe_world_m), e.effector_m * 100, e.percent(e.effector_m),
+                e.effector_world_m * 100, e.percent(e.effector_world_m), e.frames);
   return buf;
+}
+
+// Pinned to the input (what reconstruct writes), the network alone, and the IK without the network.
+std::string error_lines(const std::string& name, const retarget::ClipErrors& e) {
+  auto brief = [](const retarget::ReconstructionError& r) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "MPJPE %.2f cm (%.2f %%), inferred joints %.2f cm (%.2f %%)", r.mpjpe_m * 100,
+                  r.percent(r.mpjpe_m), r.inferred_m * 100, r.percent(r.inferred_m));
+    return std::string(buf);
+  };
+  return error_line(name, e.pinned) + "\n  " + error_line("network alone", e.network) +
+         "\n  mean training pose pinned (no network): " + brief(e.mean_pose);
 }
 
 struct TrainCommand {
@@ -172,6 +195,7 @@ struct TrainCommand {
 
 struct ReconstructCommand {
   std::string model, input, output;
+  bool no_ik = false;
   FrameOptions frame;
 };
 
@@ -249,8 +273,8 @@ int run_train(TrainCommand& o) {
                "wrote %s and %s\n",
                model.record.epochs, model.record.steps, minutes_seconds(model.record.seconds).c_str(), summary.best_epoch,
                model.record.best_validation_mpjpe_percent, model.record.best_validation_loss, o.out.c_str(), curve_path.c_str());
-  for (const auto& [name, e] : summary.test_files) std::printf("test %s\n", error_line(name, e).c_str());
-  std::printf("%s\n", error_line("test (all files)", summary.test).c_str());
+  for (const auto& [name, e] : summary.test_files) std::printf("test %s\n", error_lines(name, e).c_str());
+  std::printf("%s\n", error_lines("test (all files)", summary.test).c_str());
   if (!o.json_path.empty()) {
     json j;
     j["species"] = spec.species;
@@ -314,14 +338,21 @@ Runner add_reconstruct_command(CLI::App& app) {
   cmd->add_option("--model", o->model, "Model file written by train-ae")->required();
   cmd->add_option("input", o->input, "BVH file of the model's species")->required();
   cmd->add_option("-o,--output", o->output, "Output BVH (metres, Y-up, at the model's frame rate)")->required();
+  cmd->add_flag("--no-ik", o->no_ik, "Write the network's output as it is, without pinning the root and end effectors to the input");
   o->frame.add_to(*cmd);
   return [o]() {
     retarget::set_cpu_threads(0);
     const retarget::AeModel model = retarget::load_model(o->model);
     const motion::Motion clip = retarget::prepare_clip(model, load_canonical(o->input, o->frame), o->input);
-    const motion::Motion decoded = retarget::reconstruct(model, clip);
+    motion::Motion decoded = retarget::reconstruct(model, clip, retarget::network_alone());
+    const retarget::ReconstructionError network = retarget::reconstruction_error(model, clip, decoded);
+    if (!o->no_ik) retarget::pin_inputs(model, clip, decoded);
     motion::write_bvh(decoded, o->output);
-    std::printf("%s\n", error_line(o->input, retarget::reconstruction_error(model, clip, decoded)).c_str());
+    if (o->no_ik)
+      std::printf("%s\n", error_line(o->input + " (network alone)", network).c_str());
+    else
+      std::printf("%s\n  %s\n", error_line(o->input, retarget::reconstruction_error(model, clip, decoded)).c_str(),
+                  error_line("network alone", network).c_str());
     return kExitOk;
   };
 }
@@ -337,11 +368,11 @@ Runner add_eval_ae_command(CLI::App& app) {
   return [o]() {
     retarget::set_cpu_threads(0);
     const retarget::AeModel model = retarget::load_model(o->model);
-    std::vector<retarget::ReconstructionError> errors;
+    std::vector<retarget::ClipErrors> errors;
     json files = json::array();
     for (const std::string& f : bvh_files(o->inputs)) {
       const motion::Motion clip = retarget::prepare_clip(model, load_canonical(f, o->frame), f);
-      const retarget::ReconstructionError e = retarget::reconstruction_error(model, clip, retarget::reconstruct(model, clip));
+      const retarget::ClipErrors e = retarget::clip_errors(model, clip);
       const std::string name = fs::path(f).filename().string();
       const auto& r = model.record;
       const char* role = std::find(r.test_files.begin(), r.test_files.end(), name) != r.test_files.end() ? "test"
@@ -349,27 +380,32 @@ Runner add_eval_ae_command(CLI::App& app) {
                              ? "validation"
                          : std::find(r.train_files.begin(), r.train_files.end(), name) != r.train_files.end() ? "train"
                                                                                                                : "unseen";
-      std::printf("%s [%s]\n", error_line(f, e).c_str(), role);
+      std::printf("%s\n", error_lines(f + " [" + role + "]", e).c_str());
       json j = error_json(e);
-      j["joints_cm"] = joint_errors_json(model, e);
+      j["joints_cm"] = joint_errors_json(model, e.pinned);
+      j["network"]["joints_cm"] = joint_errors_json(model, e.network);
       j["file"] = f;
       j["split"] = role;
       files.push_back(j);
       errors.push_back(e);
     }
-    const retarget::ReconstructionError all = retarget::mean_error(errors);
-    std::printf("%s\n", error_line("all files", all).c_str());
+    const retarget::ClipErrors all = retarget::mean_error(errors);
+    std::printf("%s\n", error_lines("all files", all).c_str());
     if (o->joints) {
-      std::vector<size_t> order(all.joint_m.size());
+      const std::vector<double>& pinned = all.pinned.joint_m;
+      std::vector<size_t> order(pinned.size());
       for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-      std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return all.joint_m[a] > all.joint_m[b]; });
+      std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return pinned[a] > pinned[b]; });
+      std::printf("  %-24s %18s %18s\n", "joint", "pinned", "network alone");
       for (size_t k : order)
-        std::printf("  %-24s %6.2f cm (%.2f %%)\n", model.spec.skeleton.joints[model.joints[k]].name.c_str(),
-                    all.joint_m[k] * 100, all.percent(all.joint_m[k]));
+        std::printf("  %-24s %6.2f cm (%.2f %%) %6.2f cm (%.2f %%)\n", model.spec.skeleton.joints[model.joints[k]].name.c_str(),
+                    pinned[k] * 100, all.pinned.percent(pinned[k]), all.network.joint_m[k] * 100,
+                    all.network.percent(all.network.joint_m[k]));
     }
     if (!o->json_path.empty()) {
       json j{{"model", o->model}, {"species", model.spec.species}, {"files", files}, {"all", error_json(all)}};
-      j["all"]["joints_cm"] = joint_errors_json(model, all);
+      j["all"]["joints_cm"] = joint_errors_json(model, all.pinned);
+      j["all"]["network"]["joints_cm"] = joint_errors_json(model, all.network);
       motion::write_file_atomic(o->json_path, j.dump(2) + "\n");
     }
     return kExitOk;

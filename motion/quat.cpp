@@ -32,6 +32,18 @@ Quat from_angle_axis(double angle_rad, const Vec3& axis) {
   return {std::cos(angle_rad / 2), n.x() * s, n.y() * s, n.z() * s};
 }
 
+Vec3 rotation_vector(const Quat& q) {
+  const Quat h = q.w < 0 ? negate(q) : q;
+  const Vec3 v(h.x, h.y, h.z);
+  const double s = v.norm();
+  return s > 1e-12 ? (2 * std::atan2(s, h.w) / s) * v : 2 * v;
+}
+
+Quat from_rotation_vector(const Vec3& v_rad) {
+  const double angle = v_rad.norm();
+  return angle > 1e-12 ? from_angle_axis(angle, v_rad / angle) : quat_identity();
+}
+
 Quat from_to(const Vec3& from, const Vec3& to) {
   const Vec3 a = from.normalized(), b = to.normalized();
   const double c = a.dot(b);

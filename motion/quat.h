@@ -39,6 +39,9 @@ inline Vec3 rotate(const Quat& q, const Vec3& v) {
 // Angle of the rotation that takes a to b, in [0, π] radians (sign-invariant).
 double angle_between(const Quat& a, const Quat& b);
 Quat from_angle_axis(double angle_rad, const Vec3& axis);
+// A rotation as one vector: its axis scaled by its angle (radians), the shorter way round; and back.
+Vec3 rotation_vector(const Quat& q);
+Quat from_rotation_vector(const Vec3& v_rad);
 // Shortest-arc rotation taking direction `from` to direction `to`.
 Quat from_to(const Vec3& from, const Vec3& to);
 // Spherical interpolation along the shorter arc; t in [0, 1].

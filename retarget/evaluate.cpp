@@ -44,10 +44,49 @@ torch::Tensor reconstruct_features(const AeModel& model, const torch::Tensor& fe
   return (sum / total).narrow(1, 0, frames);
 }
 
-motion::Motion reconstruct(const AeModel& model, const motion::Motion& prepared) {
+ReconstructOptions network_alone() {
+  ReconstructOptions o;
+  o.pin_inputs = false;
+  return o;
+}
+
+motion::Motion reconstruct(const AeModel& model, const motion::Motion& prepared, const ReconstructOptions& options) {
   const ClipFeatures clip = clip_features(prepared, model.joints, model.spec.heading);
   const torch::Tensor decoded = reconstruct_features(model, clip.features, clip.offsets);
-  return motion_from_features(prepared.skeleton, model.joints, decoded, clip.start, clip.start_yaw_rad, prepared.frame_time_s);
+  motion::Motion out = motion_from_features(prepared.skeleton, model.joints, decoded, clip.start, clip.start_yaw_rad, prepared.frame_time_s);
+  if (options.pin_inputs) pin_inputs(model, prepared, out, options);
+  return out;
+}
+
+motion::IkSummary pin_inputs(const AeModel& model, const motion::Motion& prepared, motion::Motion& decoded,
+                             const ReconstructOptions& options) {
+  const int F = prepared.frame_count(), J = prepared.joint_count();
+  if (decoded.frame_count() != F || decoded.joint_count() != J)
+    throw motion::Error("pin inputs: the decoded clip has " + std::to_string(decoded.frame_count()) + " frames of " +
+                        std::to_string(decoded.joint_count()) + " joints, the input " + std::to_string(F) + " of " + std::to_string(J));
+  const double height_m = body_height_m(prepared);
+  if (!(height_m > 0)) throw motion::Error("pin inputs: the input clip has no height");
+  motion::IkOptions ik = options.ik;
+  ik.position_weight_per_m = options.position_weight_per_height / height_m;
+  ik.movable.assign(J, false);
+  for (int j : model.joints) ik.movable[j] = j != 0;
+  motion::IkTargets targets;
+  targets.joints.assign(model.plan.levels.back().joint.begin() + 1, model.plan.levels.back().joint.end());
+  const motion::Poses input = motion::forward_kinematics(prepared);
+  targets.positions_m.reserve(static_cast<size_t>(F) * targets.joints.size());
+  for (int f = 0; f < F; ++f) {
+    decoded.rotation(f, 0) = prepared.rotation(f, 0);
+    decoded.translation(f, 0) = prepared.translation(f, 0);
+    for (int e : targets.joints) targets.positions_m.push_back(input.position(f, e));
+  }
+  const motion::IkSummary summary = motion::solve_ik(decoded, targets, ik);
+  // The effectors' own rotations move only what hangs below them: set them to the input's.
+  const motion::Poses solved = motion::forward_kinematics(decoded);
+  for (int f = 0; f < F; ++f)
+    for (int e : targets.joints)
+      decoded.rotation(f, e) = motion::normalize(
+          motion::mul(motion::conjugate(solved.rotation(f, prepared.skeleton.joints[e].parent)), input.rotation(f, e)));
+  return summary;
 }
 
 ReconstructionError reconstruction_error(const AeModel& model, const motion::Motion& original, const motion::Motion& decoded) {
@@ -79,6 +118,11 @@ ReconstructionError reconstruction_error(const AeModel& model, const motion::Mot
   const double effector_frames = std::max(1.0, static_cast<double>(e.frames) * effectors.size());
   e.mpjpe_m = sums[0][0] / joint_frames, e.mpjpe_world_m = sums[1][0] / joint_frames;
   e.effector_m = sums[0][1] / effector_frames, e.effector_world_m = sums[1][1] / effector_frames;
+  const std::vector<int>& primal = model.plan.levels.back().joint;
+  int inferred = 0;
+  for (size_t k = 0; k < model.joints.size(); ++k)
+    if (std::find(primal.begin(), primal.end(), model.joints[k]) == primal.end()) e.inferred_m += e.joint_m[k], ++inferred;
+  e.inferred_m /= std::max(1, inferred);
   return e;
 }
 
@@ -105,6 +149,7 @@ ReconstructionError mean_error(const std::vector<ReconstructionError>& errors) {
     m.mpjpe_world_m += e.mpjpe_world_m * e.frames;
     m.effector_m += e.effector_m * e.frames;
     m.effector_world_m += e.effector_world_m * e.frames;
+    m.inferred_m += e.inferred_m * e.frames;
     if (m.joint_m.size() < e.joint_m.size()) m.joint_m.resize(e.joint_m.size(), 0.0);
     for (size_t k = 0; k < e.joint_m.size(); ++k) m.joint_m[k] += e.joint_m[k] * e.frames;
   }
@@ -112,7 +157,29 @@ ReconstructionError mean_error(const std::vector<ReconstructionError>& errors) {
   const double n = m.frames;
   for (double& j : m.joint_m) j /= n;
   m.height_m = height / n, m.mpjpe_m /= n, m.mpjpe_world_m /= n, m.effector_m /= n, m.effector_world_m /= n;
+  m.inferred_m /= n;
   return m;
+}
+
+ClipErrors clip_errors(const AeModel& model, const motion::Motion& prepared, const ReconstructOptions& options) {
+  ClipErrors e;
+  motion::Motion decoded = reconstruct(model, prepared, network_alone());
+  e.network = reconstruction_error(model, prepared, decoded);
+  pin_inputs(model, prepared, decoded, options);
+  e.pinned = reconstruction_error(model, prepared, decoded);
+  // The mean of the training features, denormalised from zero; the root is pinned, so its travel does not matter.
+  const torch::Tensor mean = model.net->denormalise(torch::zeros({1, static_cast<int64_t>(model.joints.size() + 1) * kDualQuatChannels, 1}));
+  motion::Motion held = motion_from_features(prepared.skeleton, model.joints, mean[0].expand({-1, prepared.frame_count()}),
+                                             prepared.root_position(0), 0, prepared.frame_time_s);
+  pin_inputs(model, prepared, held, options);
+  e.mean_pose = reconstruction_error(model, prepared, held);
+  return e;
+}
+
+ClipErrors mean_error(const std::vector<ClipErrors>& errors) {
+  std::vector<ReconstructionError> network, pinned, mean_pose;
+  for (const ClipErrors& e : errors) network.push_back(e.network), pinned.push_back(e.pinned), mean_pose.push_back(e.mean_pose);
+  return {mean_error(network), mean_error(pinned), mean_error(mean_pose)};
 }
 
 }  // namespace puppetry::retarget

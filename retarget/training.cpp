@@ -397,9 +397,9 @@ class Trainer {
     summary.curve = curve_;
     summary.best_epoch = best_epoch_;
     if (summary.interrupted) return;
-    std::vector<ReconstructionError> errors;
+    std::vector<ClipErrors> errors;
     for (int i : test_) {
-      const ReconstructionError e = reconstruction_error(model_, clips_[i].motion, reconstruct(model_, clips_[i].motion));
+      const ClipErrors e = clip_errors(model_, clips_[i].motion);
       summary.test_files.emplace_back(clips_[i].name, e);
       errors.push_back(e);
     }
@@ -482,11 +482,13 @@ class Trainer {
     return sum / count;
   }
 
-  // Frame-weighted MPJPE of the validation clips, each reconstructed whole as `reconstruct` does.
+  // Frame-weighted MPJPE of the validation clips, each reconstructed whole as `reconstruct` does
+  // but not pinned to the input: the epoch is chosen on what the network itself does. Choosing on
+  // the pinned error (its IK under 1 % of a CMU epoch's time) was not tried.
   double validation_mpjpe_percent() const {
     std::vector<ReconstructionError> errors;
     for (int i : validation_files_)
-      errors.push_back(reconstruction_error(model_, clips_[i].motion, reconstruct(model_, clips_[i].motion)));
+      errors.push_back(reconstruction_error(model_, clips_[i].motion, reconstruct(model_, clips_[i].motion, network_alone())));
     const ReconstructionError e = mean_error(errors);
     return e.percent(e.mpjpe_m);
   }

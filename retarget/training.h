@@ -65,8 +65,8 @@ struct TrainSummary {
   bool resumed = false;
   int best_epoch = 0;  // lowest validation MPJPE
   int train_windows = 0;
-  ReconstructionError test;   // over the test files, with the best epoch's weights
-  std::vector<std::pair<std::string, ReconstructionError>> test_files;
+  ClipErrors test;   // over the test files, with the best epoch's weights
+  std::vector<std::pair<std::string, ClipErrors>> test_files;
 };
 
 // Trains `model` (as made by make_model) on `clips`, or resumes from `options.checkpoint_path`

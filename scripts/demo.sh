@@ -49,5 +49,8 @@ if [ -d "$data" ]; then
   "$puppetry" eval-ae --model "$out/mann_dog.pmodel" "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" --joints
   "$puppetry" reconstruct --model "$out/mann_dog.pmodel" "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_decoded.bvh"
   "$puppetry" strip "$out/mann_dog_decoded.bvh" -o "$out/mann_dog_decoded.svg"
+  # The network's output before the root and end effectors are pinned to the input: its paws float.
+  "$puppetry" reconstruct --no-ik --model "$out/mann_dog.pmodel" "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_network.bvh"
+  "$puppetry" strip "$out/mann_dog_network.bvh" -o "$out/mann_dog_network.svg"
 fi
 echo "demo outputs in $out (open the .svg strips and report.html files in a browser)" >&2

@@ -48,6 +48,11 @@ TEST_F(CliAutoencoder, TrainsReconstructsAndEvaluates) {
   const puppetry::motion::Motion decoded = puppetry::motion::read_bvh(out);
   EXPECT_EQ(decoded.joint_count(), 21);
   EXPECT_NEAR(decoded.fps(), 30, 1e-6);
+  EXPECT_NE(r.out.find("network alone: MPJPE"), std::string::npos) << r.out;
+  const std::string raw = tmp("ae_trot_raw.bvh");
+  r = run("reconstruct --no-ik --model " + model + " " + dir_ + "/trot.bvh -o " + raw);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(puppetry::motion::read_file(raw), puppetry::motion::read_file(out)) << "--no-ik writes the network's output as it is";
 
   r = run("eval-ae --model " + model + " " + dir_ + " --joints --json " + eval);
   ASSERT_EQ(r.status, 0) << r.err;
@@ -65,7 +70,13 @@ TEST_F(CliAutoencoder, TrainsReconstructsAndEvaluates) {
     EXPECT_NE(r.out.find("  " + name + " "), std::string::npos) << "--joints prints " << name;
   }
   EXPECT_NEAR(sum / 21, errors.at("all").at("mpjpe_cm").get<double>(), 0.01);
-  for (const std::string& f : {model, model + ".curve.svg", json, out, eval}) fs::remove(f);
+  // Pinned to the input (the figures above), the network alone, and the IK from the mean pose.
+  const nlohmann::json& network = errors.at("all").at("network");
+  EXPECT_EQ(network.at("joints_cm").size(), 21u);
+  EXPECT_LT(errors.at("all").at("effector_cm").get<double>(), 0.1 * network.at("effector_cm").get<double>());
+  EXPECT_TRUE(errors.at("all").at("mean_pose_pinned").contains("inferred_cm"));
+  EXPECT_NE(r.out.find("mean training pose pinned (no network)"), std::string::npos) << r.out;
+  for (const std::string& f : {model, model + ".curve.svg", json, out, raw, eval}) fs::remove(f);
 }
 
 TEST_F(CliAutoencoder, RefusesForeignClipsBadModelsAndImpossibleOptions) {

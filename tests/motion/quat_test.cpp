@@ -95,6 +95,21 @@ TEST(Quat, FromToTurnsOneDirectionIntoAnother) {
     EXPECT_LT((rotate(from_to(u, v), u.normalized()) - v.normalized()).norm(), 1e-9);
 }
 
+TEST(Quat, RotationVectorsRoundTripTheShorterWayRound) {
+  EXPECT_LT((rotation_vector(from_angle_axis(1.2, Vec3(0, 0, 1))) - Vec3(0, 0, 1.2)).norm(), 1e-12);
+  // 200° one way is 160° the other.
+  EXPECT_LT((rotation_vector(from_angle_axis(200 * kPi / 180, Vec3(1, 0, 0))) - Vec3(-160 * kPi / 180, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((rotation_vector(from_rotation_vector(Vec3(1e-14, 0, 0)))).norm(), 1e-13);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  for (int i = 0; i < 100; ++i) {
+    const Quat q = normalize({n(rng), n(rng), n(rng), n(rng)});
+    const Vec3 v = rotation_vector(q);
+    EXPECT_LE(v.norm(), kPi + 1e-12);
+    EXPECT_LT(angle_between(from_rotation_vector(v), q), 1e-9);
+  }
+}
+
 TEST(Quat, UnrollMakesNeighboursShareAHemisphere) {
   std::vector<Quat> q;
   for (int i = 0; i < 20; ++i) {

@@ -11,6 +11,7 @@
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/fk.h"
 #include "retarget/adamw.h"
 #include "retarget/cpu.h"
 #include "retarget/evaluate.h"
@@ -144,7 +145,8 @@ class ModelFile : public ::testing::Test {
     trot_ = dog_gait("trot", 2);
     torch::manual_seed(5);
     model_ = retarget::make_model(tiny_spec(trot_));
-    path_ = temp_path("model.pmodel");
+    // Per test: ctest runs the cases side by side, and each writes and removes its own file.
+    path_ = temp_path(std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".pmodel");
     retarget::save_model(path_, model_);
   }
   void TearDown() override { fs::remove(path_); }
@@ -194,6 +196,46 @@ TEST_F(ModelFile, RefusesAClipOfAnotherSpecies) {
     EXPECT_NE(std::string(e.what()).find("walk.bvh"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("another skeleton"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(ModelFile, PinningPutsTheRootAndEffectorsWhereTheInputHasThem) {
+  const motion::Motion clip = retarget::prepare_clip(model_, trot_, "trot");
+  // A decoded motion 15° off at every joint, its root moved and tilted.
+  motion::Motion off = clip;
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    for (int j = 0; j < clip.joint_count(); ++j)
+      off.rotation(f, j) = motion::normalize(motion::mul(clip.rotation(f, j), motion::from_angle_axis(0.26, motion::Vec3(1, j % 3, 2).normalized())));
+    off.translation(f, 0) += motion::Vec3(0.3, 0.05, -0.2);
+  }
+  const retarget::ReconstructOptions options;
+  const motion::IkSummary summary = retarget::pin_inputs(model_, clip, off, options);
+  const motion::Poses in = motion::forward_kinematics(clip), out = motion::forward_kinematics(off);
+  const std::vector<int>& primal = model_.plan.levels.back().joint;
+  double miss_m = 0, turn = 1;
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    EXPECT_EQ(off.translation(f, 0), clip.translation(f, 0));
+    for (int e : std::vector<int>(primal.begin() + 1, primal.end())) {
+      miss_m = std::max(miss_m, (out.position(f, e) - in.position(f, e)).norm());
+      turn = std::min(turn, std::abs(motion::dot(out.rotation(f, e), in.rotation(f, e))));
+    }
+  }
+  std::printf("joints 15° off: pinned, effectors %.3f mm from the input's at most; %.1f iterations a frame\n", miss_m * 1e3,
+              double(summary.iterations) / summary.frames);
+  EXPECT_LT(miss_m, 1e-3);
+  EXPECT_NEAR(summary.max_miss_m, miss_m, 1e-9);
+  EXPECT_GT(turn, 1 - 1e-9) << "the root and the effectors take the input's rotations";
+  // reconstruct is the network's output, then this.
+  motion::Motion raw = retarget::reconstruct(model_, clip, retarget::network_alone());
+  retarget::pin_inputs(model_, clip, raw, options);
+  EXPECT_EQ(raw.rotations.size(), clip.rotations.size());
+  const motion::Motion pinned = retarget::reconstruct(model_, clip);
+  for (size_t i = 0; i < raw.rotations.size(); ++i) {
+    const motion::Quat &p = raw.rotations[i], &q = pinned.rotations[i];
+    ASSERT_TRUE(p.w == q.w && p.x == q.x && p.y == q.y && p.z == q.z) << i;
+  }
+  motion::Motion short_clip = raw;
+  short_clip.resize(raw.frame_count() - 1);
+  EXPECT_THROW(retarget::pin_inputs(model_, clip, short_clip), motion::Error);
 }
 
 // Built-in dog clips: several gaits, so the split by file has training, validation and test.
@@ -261,12 +303,22 @@ TEST(Training, ATinyConfigurationLearnsTenfoldWithinMinutes) {
   const retarget::TrainSummary s = retarget::train_autoencoder(m, clips, tiny_options(60));
   ASSERT_EQ(s.curve.size(), 60u);
   const double first = s.curve.front().train_loss, last = s.curve.back().train_loss;
-  std::printf("tiny dog autoencoder: training loss %.4g → %.4g, validation %.4g, test MPJPE %.2f cm (%.2f %%)\n", first,
-              last, s.curve.back().validation_loss, s.test.mpjpe_m * 100, s.test.percent(s.test.mpjpe_m));
+  const retarget::ReconstructionError &network = s.test.network, &pinned = s.test.pinned, &mean_pose = s.test.mean_pose;
+  std::printf("tiny dog autoencoder: training loss %.4g → %.4g, validation %.4g, test MPJPE %.2f cm (%.2f %%), "
+              "effectors %.2f cm; pinned to the input: %.2f cm (%.2f %%), effectors %.3f cm; the mean pose pinned: %.2f cm\n",
+              first, last, s.curve.back().validation_loss, network.mpjpe_m * 100, network.percent(network.mpjpe_m),
+              network.effector_m * 100, pinned.mpjpe_m * 100, pinned.percent(pinned.mpjpe_m), pinned.effector_m * 100,
+              mean_pose.mpjpe_m * 100);
   EXPECT_GT(first, 10 * last);
   EXPECT_EQ(m.record.train_files.size() + m.record.validation_files.size() + m.record.test_files.size(), clips.size());
   EXPECT_EQ(s.test_files.size(), m.record.test_files.size());
-  EXPECT_GT(s.test.frames, 0);
+  EXPECT_GT(network.frames, 0);
+  EXPECT_EQ(pinned.frames, network.frames);
+  // Pinned, the effectors are where the input has them, and the joints the network infers are
+  // nearer than both its raw output and the IK from the training data's mean pose put them.
+  EXPECT_LT(pinned.effector_m, 1e-3);
+  EXPECT_LT(pinned.inferred_m, network.inferred_m);
+  EXPECT_LT(pinned.inferred_m, mean_pose.inferred_m);
 
   // The epoch kept is the one of least validation MPJPE, and the model holds its weights: its
   // validation clips reconstruct to that error again.
@@ -279,7 +331,7 @@ TEST(Training, ATinyConfigurationLearnsTenfoldWithinMinutes) {
   std::vector<retarget::ReconstructionError> validation;
   for (const retarget::TrainClip& c : clips)
     if (std::count(m.record.validation_files.begin(), m.record.validation_files.end(), c.name))
-      validation.push_back(retarget::reconstruction_error(m, c.motion, retarget::reconstruct(m, c.motion)));
+      validation.push_back(retarget::reconstruction_error(m, c.motion, retarget::reconstruct(m, c.motion, retarget::network_alone())));
   const retarget::ReconstructionError again = retarget::mean_error(validation);
   EXPECT_NEAR(again.percent(again.mpjpe_m), chosen->validation_mpjpe_percent, 1e-9);
 }
