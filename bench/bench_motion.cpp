@@ -81,7 +81,8 @@ void ik(benchmark::State& state, const std::string& rel) {
       low_m = std::min(low_m, poses.position(f, j).y()), high_m = std::max(high_m, poses.position(f, j).y());
     }
   IkOptions options;
-  options.position_weight_per_m = 5 / (high_m - low_m);  // as reconstruct weighs it: 5 per body height
+  // As reconstruct weighs it, 5 per body height; the height here is the effectors' vertical extent.
+  options.position_weight_per_m = 5 / (high_m - low_m);
   options.threads = static_cast<int>(state.range(0));
   IkSummary summary;
   for (auto _ : state) {

@@ -10,6 +10,15 @@
 #include "retarget/features.h"
 
 namespace puppetry::retarget {
+namespace {
+
+// The primal joints but the root: what the network is given besides the root, and what pinning reaches.
+std::vector<int> end_effectors(const AeModel& model) {
+  const std::vector<int>& primal = model.plan.levels.back().joint;
+  return {primal.begin() + 1, primal.end()};
+}
+
+}  // namespace
 
 motion::Motion prepare_clip(const AeModel& model, const motion::Motion& canonical, const std::string& source) {
   check_fits(model, canonical, source);
@@ -64,15 +73,15 @@ motion::IkSummary pin_inputs(const AeModel& model, const motion::Motion& prepare
   if (decoded.frame_count() != F || decoded.joint_count() != J)
     throw motion::Error("pin inputs: the decoded clip has " + std::to_string(decoded.frame_count()) + " frames of " +
                         std::to_string(decoded.joint_count()) + " joints, the input " + std::to_string(F) + " of " + std::to_string(J));
-  const double height_m = body_height_m(prepared);
+  const motion::Poses input = motion::forward_kinematics(prepared);
+  const double height_m = body_height_m(input);
   if (!(height_m > 0)) throw motion::Error("pin inputs: the input clip has no height");
   motion::IkOptions ik = options.ik;
   ik.position_weight_per_m = options.position_weight_per_height / height_m;
   ik.movable.assign(J, false);
   for (int j : model.joints) ik.movable[j] = j != 0;
   motion::IkTargets targets;
-  targets.joints.assign(model.plan.levels.back().joint.begin() + 1, model.plan.levels.back().joint.end());
-  const motion::Poses input = motion::forward_kinematics(prepared);
+  targets.joints = end_effectors(model);
   targets.positions_m.reserve(static_cast<size_t>(F) * targets.joints.size());
   for (int f = 0; f < F; ++f) {
     decoded.rotation(f, 0) = prepared.rotation(f, 0);
@@ -94,9 +103,9 @@ ReconstructionError reconstruction_error(const AeModel& model, const motion::Mot
     throw motion::Error("reconstruction error: the clips differ in frames or joints");
   ReconstructionError e;
   e.frames = original.frame_count();
-  e.height_m = body_height_m(original);
-  std::vector<int> effectors(model.plan.levels.back().joint.begin() + 1, model.plan.levels.back().joint.end());
+  const std::vector<int> effectors = end_effectors(model);
   const motion::Poses a = motion::forward_kinematics(original), b = motion::forward_kinematics(decoded);
+  e.height_m = body_height_m(a);
   double sums[2][2] = {{0, 0}, {0, 0}};  // [pose, world][joints, effectors]
   std::vector<double> joint_sums(model.joints.size(), 0.0);
   for (int f = 0; f < e.frames; ++f) {
@@ -118,16 +127,17 @@ ReconstructionError reconstruction_error(const AeModel& model, const motion::Mot
   const double effector_frames = std::max(1.0, static_cast<double>(e.frames) * effectors.size());
   e.mpjpe_m = sums[0][0] / joint_frames, e.mpjpe_world_m = sums[1][0] / joint_frames;
   e.effector_m = sums[0][1] / effector_frames, e.effector_world_m = sums[1][1] / effector_frames;
-  const std::vector<int>& primal = model.plan.levels.back().joint;
   int inferred = 0;
   for (size_t k = 0; k < model.joints.size(); ++k)
-    if (std::find(primal.begin(), primal.end(), model.joints[k]) == primal.end()) e.inferred_m += e.joint_m[k], ++inferred;
+    if (model.joints[k] != 0 && std::find(effectors.begin(), effectors.end(), model.joints[k]) == effectors.end())
+      e.inferred_m += e.joint_m[k], ++inferred;
   e.inferred_m /= std::max(1, inferred);
   return e;
 }
 
-double body_height_m(const motion::Motion& motion) {
-  const motion::Poses poses = motion::forward_kinematics(motion);
+double body_height_m(const motion::Motion& motion) { return body_height_m(motion::forward_kinematics(motion)); }
+
+double body_height_m(const motion::Poses& poses) {
   std::vector<double> extent(poses.frames);
   for (int f = 0; f < poses.frames; ++f) {
     double lo = 1e30, hi = -1e30;

@@ -2,6 +2,7 @@
 #pragma once
 #include <vector>
 
+#include "motion/fk.h"
 #include "motion/ik.h"
 #include "motion/motion.h"
 #include "retarget/model.h"
@@ -62,6 +63,7 @@ ReconstructionError reconstruction_error(const AeModel& model, const motion::Mot
 // The creature's height as it moves: the median over frames of its vertical extent (joints and
 // end sites). The rest pose will not do: many rigs' zero pose is no pose at all (MANN's dog).
 double body_height_m(const motion::Motion& motion);
+double body_height_m(const motion::Poses& poses);  // the same from its forward kinematics
 
 // Frame-weighted mean of several clips' errors.
 ReconstructionError mean_error(const std::vector<ReconstructionError>& errors);

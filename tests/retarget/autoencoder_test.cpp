@@ -214,6 +214,7 @@ TEST_F(ModelFile, PinningPutsTheRootAndEffectorsWhereTheInputHasThem) {
   double miss_m = 0, turn = 1;
   for (int f = 0; f < clip.frame_count(); ++f) {
     EXPECT_EQ(off.translation(f, 0), clip.translation(f, 0));
+    turn = std::min(turn, std::abs(motion::dot(out.rotation(f, 0), in.rotation(f, 0))));
     for (int e : std::vector<int>(primal.begin() + 1, primal.end())) {
       miss_m = std::max(miss_m, (out.position(f, e) - in.position(f, e)).norm());
       turn = std::min(turn, std::abs(motion::dot(out.rotation(f, e), in.rotation(f, e))));
