@@ -1,13 +1,13 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(puppetry main.cpp cmd_convert.cpp cmd_creature.cpp cmd_gait.cpp cmd_info.cpp cmd_model.cpp cmd_strip.cpp cmd_validate.cpp forward_ae.cpp input.cpp run_cli.cpp)
+add_executable(puppetry main.cpp cmd_convert.cpp cmd_creature.cpp cmd_gait.cpp cmd_info.cpp cmd_model.cpp cmd_strip.cpp cmd_validate.cpp cmd_retarget.cpp cmd_eval_retarget.cpp eval_report.cpp forward_ae.cpp input.cpp run_cli.cpp)
 # libtorch's headers set off -Wpedantic and -Wextra warnings of their own.
 set_source_files_properties(cmd_autoencoder.cpp PROPERTIES COMPILE_OPTIONS "-Wno-pedantic;-Wno-unused-parameter")
-target_link_libraries(puppetry PRIVATE puppetry::motion puppetry::models puppetry::metrics puppetry::sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(puppetry PRIVATE puppetry::motion puppetry::models puppetry::metrics puppetry::sim puppetry::transfer CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The autoencoder commands: their own binary, since libtorch takes about a second to load.
 if(TARGET puppetry_retarget)
   add_executable(puppetry-ae main_ae.cpp cmd_autoencoder.cpp input.cpp run_cli.cpp)
-  target_link_libraries(puppetry-ae PRIVATE puppetry::motion puppetry::models puppetry::metrics puppetry::retarget CLI11::CLI11
+  target_link_libraries(puppetry-ae PRIVATE puppetry::motion puppetry::models puppetry::metrics puppetry::transfer puppetry::retarget CLI11::CLI11
     nlohmann_json::nlohmann_json)
   add_dependencies(puppetry puppetry-ae)
   install(TARGETS puppetry-ae RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

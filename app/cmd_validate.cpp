@@ -12,26 +12,20 @@
 #include "metrics/report.h"
 #include "models/creature.h"
 #include "models/mjcf.h"
+#include "motion/bvh.h"
 #include "motion/contacts.h"
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/roles.h"
+#include "transfer/body.h"
+#include "transfer/source.h"
 
 namespace puppetry::app {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ValidateCommand {
-  std::string input, source, creature, source_creature, output, batch;
-  FrameOptions frame;
-  bool no_sim = false;
-  bool search = false;
-  uint64_t search_seed = 1;
-  bool batch_mode = false;  // clips in parallel: each search on one thread
-};
 
 struct Subject {
   motion::Motion motion;
@@ -44,9 +38,12 @@ struct Subject {
 
 // A clip with its body: the named creature's, or one derived from the clip itself, resting in
 // its frame with the most feet down (BVH rest poses are often not standing poses).
-Subject subject_of(const std::string& input, const std::string& given_creature, const FrameOptions& frame) {
+// `as_source`: an in-place clip (a game loop) is given the root motion its feet push for, as
+// retarget gives it, so the target's speed is compared with the speed the source implies.
+Subject subject_of(const std::string& input, const std::string& given_creature, const FrameOptions& frame, bool canonical = false,
+                   bool as_source = false) {
   Subject s;
-  motion::Motion m = load_canonical(input, frame);
+  motion::Motion m = canonical ? motion::read_bvh(input) : load_canonical(input, frame);
   s.dropped_frames = motion::leading_jump_frames(m);
   if (s.dropped_frames > 0) m = motion::crop(m, s.dropped_frames, m.frame_count());
   const std::string creature = given_creature.empty() ? builtin_creature(input) : given_creature;
@@ -61,27 +58,35 @@ Subject subject_of(const std::string& input, const std::string& given_creature, 
   }
   s.roles = motion::detect_roles(m);
   if (s.roles.feet().empty()) throw motion::Error(input + ": no feet found; give --creature or a roles file");
-  const motion::ContactLabels labels = motion::label_contacts(m, s.roles);
-  int best = 0, most = -1;
-  for (int f = 0; f < m.frame_count(); ++f) {
-    int down = 0;
-    for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
-    if (down > most) most = down, best = f;
-  }
-  m = motion::rest_from_frame(m, best);
-  motion::Skeleton& sk = m.skeleton;
-  motion::stand_at_origin(sk);
-  s.spec = models::body_spec(sk, s.roles);
-  s.spec.name = fs::path(input).stem().string();
+  // The standing rest, facing +Z: foot places read front and back from it.
+  m = transfer::on_standing_skeleton(m, s.roles);
+  const transfer::Body body = transfer::body_of_clip(m, s.roles, fs::path(input).stem().string());
+  if (as_source) m = transfer::add_root_motion(m, s.roles, body.leg_length_m);
+  s.spec = models::body_spec(body.skeleton, s.roles);
+  s.spec.name = body.name;
   s.creature = "derived from the clip (" + std::to_string(s.roles.feet().size()) + " feet, " +
                std::to_string(static_cast<int>(std::lround(s.spec.mass_kg))) + " kg at 1000 kg/m³)";
-  s.leg_m = motion::leg_length(sk, s.roles);
+  s.leg_m = body.leg_length_m;
   s.motion = m;
   return s;
 }
 
-metrics::ClipAnalysis validate_one(const ValidateCommand& o, const std::string& input, const std::string& out_dir) {
-  const Subject target = subject_of(input, o.creature, o.frame);
+std::string summary_line(const std::string& name, const metrics::ClipAnalysis& a) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%-40s %s", name.c_str(), metrics::verdict_name(a.verdict));
+  std::string line = buf;
+  for (const metrics::Metric& m : a.metrics) {
+    if (m.verdict == metrics::Verdict::Pass) continue;
+    std::snprintf(buf, sizeof buf, "  %s=%.3g (%s)", m.id.c_str(), m.value, metrics::verdict_name(m.verdict));
+    line += buf;
+  }
+  return line;
+}
+
+}  // namespace
+
+metrics::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string& input, const std::string& out_dir) {
+  const Subject target = subject_of(input, o.creature, o.frame, o.input_canonical);
   metrics::AnalysisOptions ao;
   ao.simulate = !o.no_sim;
   ao.search = o.search;
@@ -104,7 +109,7 @@ metrics::ClipAnalysis validate_one(const ValidateCommand& o, const std::string& 
   }
   metrics::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
   if (!o.source.empty()) {
-    const Subject source = subject_of(o.source, o.source_creature, o.frame);
+    const Subject source = subject_of(o.source, o.source_creature, o.frame, false, true);
     const metrics::ClipAnalysis s = metrics::analyse_clip(source.motion, source.spec, source.roles, ao);
     metrics::compare_with_source(a, s, target.leg_m, source.leg_m);
   }
@@ -114,22 +119,8 @@ metrics::ClipAnalysis validate_one(const ValidateCommand& o, const std::string& 
   return a;
 }
 
-std::string summary_line(const std::string& name, const metrics::ClipAnalysis& a) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%-40s %s", name.c_str(), metrics::verdict_name(a.verdict));
-  std::string line = buf;
-  for (const metrics::Metric& m : a.metrics) {
-    if (m.verdict == metrics::Verdict::Pass) continue;
-    std::snprintf(buf, sizeof buf, "  %s=%.3g (%s)", m.id.c_str(), m.value, metrics::verdict_name(m.verdict));
-    line += buf;
-  }
-  return line;
-}
-
-}  // namespace
-
 Runner add_validate_command(CLI::App& app) {
-  auto o = std::make_shared<ValidateCommand>();
+  auto o = std::make_shared<ValidateRequest>();
   CLI::App* cmd = app.add_subcommand("validate", "Score a motion's physical plausibility: report.json and report.html");
   cmd->add_option("input", o->input, "BVH clip (or " + builtin_help() + ")");
   cmd->add_option("--batch", o->batch, "Validate every .bvh below this folder instead (one report each, plus index.html)");
@@ -163,7 +154,7 @@ Runner add_validate_command(CLI::App& app) {
         for (size_t i = next++; i < files.size(); i = next++) {
           const std::string name = fs::relative(files[i], o->batch).replace_extension("").string();
           try {
-            analyses[i] = validate_one(*o, files[i], (fs::path(o->output) / name).string());
+            analyses[i] = validate_clip(*o, files[i], (fs::path(o->output) / name).string());
             lines[i] = summary_line(name, analyses[i]);
             rows[i] = {name, name + "/report.html", "", &analyses[i]};
           } catch (const std::exception& e) {
@@ -184,7 +175,7 @@ Runner add_validate_command(CLI::App& app) {
       motion::write_file_atomic((fs::path(o->output) / "index.html").string(), metrics::index_html(o->batch, rows));
       return failed ? kExitFailure : kExitOk;
     }
-    const metrics::ClipAnalysis a = validate_one(*o, o->input, o->output);
+    const metrics::ClipAnalysis a = validate_clip(*o, o->input, o->output);
     std::printf("%s\n", summary_line(o->input, a).c_str());
     return kExitOk;
   };

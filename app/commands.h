@@ -1,6 +1,7 @@
 // The `puppetry` subcommands: each registers its options and runs as a thin layer over the libraries.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <functional>
 #include <string>
 #include <utility>
@@ -9,6 +10,10 @@
 #include "motion/motion.h"
 #include "motion/normalise.h"
 #include "motion/roles.h"
+
+namespace puppetry::metrics {
+struct ClipAnalysis;
+}
 
 namespace puppetry::app {
 
@@ -28,6 +33,11 @@ Runner add_pairs_command(CLI::App& app);
 Runner add_strip_command(CLI::App& app);
 Runner add_model_command(CLI::App& app);
 Runner add_validate_command(CLI::App& app);
+Runner add_retarget_command(CLI::App& app);
+Runner add_eval_retarget_command(CLI::App& app);
+// eval-retarget's summary as Markdown tables, one per direction, and as a self-contained page.
+std::string eval_table(const nlohmann::json& eval);
+std::string eval_html(const nlohmann::json& eval);
 // The autoencoder commands run in their own binary, puppetry-ae (libtorch takes a second to load):
 // `puppetry` lists them in its help and hands their command lines over whole.
 Runner add_train_ae_command(CLI::App& app);
@@ -59,5 +69,18 @@ struct FrameOptions {
 // built-in gait as it is, since it is canonical already and detection can misjudge it (the
 // hexapod's knees stand above its body, which reads as upside down).
 motion::Motion load_canonical(const std::string& spec, const FrameOptions& frame);
+
+// One validation: the clip's creature (or one derived from it) and, when given, its source.
+struct ValidateRequest {
+  std::string input, source, creature, source_creature, output, batch;
+  FrameOptions frame;
+  bool no_sim = false;
+  bool search = false;
+  uint64_t search_seed = 1;
+  bool batch_mode = false;  // clips in parallel: each search on one thread, no progress lines
+  bool input_canonical = false;  // the input is Puppetry's own output (meters, Y-up): read as it is
+};
+// Validates `input` and writes report.json and report.html into `out_dir`.
+metrics::ClipAnalysis validate_clip(const ValidateRequest& request, const std::string& input, const std::string& out_dir);
 
 }  // namespace puppetry::app

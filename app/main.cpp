@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
       {"creature", add_creature_command(app)}, {"gait", add_gait_command(app)},
       {"pairs", add_pairs_command(app)},       {"strip", add_strip_command(app)},
       {"model", add_model_command(app)},       {"validate", add_validate_command(app)},
+      {"retarget", add_retarget_command(app)},        {"eval-retarget", add_eval_retarget_command(app)},
   };
   add_autoencoder_forwarders(app);
   // The autoencoder commands live in puppetry-ae beside this binary (libtorch loads slowly).

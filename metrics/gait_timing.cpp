@@ -1,3 +1,5 @@
+#include <cmath>
+#include <algorithm>
 #include "metrics/gait_timing.h"
 
 namespace puppetry::metrics {
@@ -27,6 +29,36 @@ GaitTiming gait_timing(const motion::ContactLabels& labels, double dt) {
     out.limbs.push_back(limb);
   }
   return out;
+}
+
+std::vector<motion::Vec3> moving_average(const std::vector<motion::Vec3>& v, int half) {
+  std::vector<motion::Vec3> out(v.size(), motion::Vec3::Zero());
+  const int n = static_cast<int>(v.size());
+  for (int i = 0; i < n; ++i) {
+    const int a = std::max(0, i - half), b = std::min(n - 1, i + half);
+    for (int j = a; j <= b; ++j) out[i] += v[j];
+    out[i] /= (b - a + 1);
+  }
+  return out;
+}
+
+std::vector<motion::Vec3> smoothed_path(const motion::Motion& m, double smooth_s) {
+  std::vector<motion::Vec3> p(m.frame_count());
+  for (int f = 0; f < m.frame_count(); ++f) p[f] = {m.root_position(f).x(), 0, m.root_position(f).z()};
+  const int half = std::max(0, static_cast<int>(std::lround(smooth_s / m.frame_time_s / 2)));
+  return moving_average(p, half);
+}
+
+double path_speed_m_s(const motion::Motion& m, double smooth_s) {
+  if (m.frame_count() < 2) return 0;
+  smooth_s = std::min(smooth_s, m.duration_s() / 4);  // a small creature's short clip: a stride is short too
+  const std::vector<motion::Vec3> p = smoothed_path(m, smooth_s);
+  // The ends average over half a window only, which shortens the path there: measure between them.
+  const int n = static_cast<int>(p.size()), half = static_cast<int>(std::lround(smooth_s / m.frame_time_s / 2));
+  const int first = n > 2 * half + 2 ? half : 0, last = n > 2 * half + 2 ? n - 1 - half : n - 1;
+  double length = 0;
+  for (int f = first + 1; f <= last; ++f) length += (p[f] - p[f - 1]).norm();
+  return length / ((last - first) * m.frame_time_s);
 }
 
 }  // namespace puppetry::metrics

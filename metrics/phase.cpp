@@ -181,6 +181,8 @@ GaitPhase analyse_phase(const std::vector<uint8_t>& contact, int feet, double dt
     }
     if (!all_step) continue;
     const SinusoidFit fit = fit_sinusoids(signals, dt, std::max(0.4, 1.5 / (width * dt)));
+    // A window too short for the band (under 0.3 s) has no fit: nothing to index.
+    if (fit.amplitude.size() != static_cast<size_t>(feet)) continue;
     // A square wave of duty β keeps 2·sin²(πβ)/(π²·β(1−β)) of its variance in the fundamental, at
     // amplitude (2/π)·sin(πβ): the fit holds when it gets half of what the duties allow.
     double ideal_r2 = 0;

@@ -244,11 +244,10 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
     if (limb.stride_hz > 0) hz += limb.stride_hz, ++stepping;
     duty += limb.duty_factor / std::max<size_t>(1, timing.limbs.size());
   }
-  const motion::Vec3 travel = m.root_position(a.frames - 1) - m.root_position(0);
-  const double speed = std::hypot(travel.x(), travel.z()) / std::max(dt, (a.frames - 1) * dt);
+  const double speed = path_speed_m_s(m);  // along the path travelled, not the net displacement
   a.metrics.push_back(graded("stride_frequency", "Hz", "mean stride frequency of the stepping feet", stepping ? hz / stepping : 0, 0, 0));
   a.metrics.push_back(graded("duty_factor", "", "mean fraction of the time each foot is down", duty, 0, 0));
-  a.metrics.push_back(graded("froude", "", "v²/(g·leg) from the root's average speed", speed * speed / (kG * leg), 0, 0));
+  a.metrics.push_back(graded("froude", "", "v²/(g·leg) from the root's mean speed along its path", speed * speed / (kG * leg), 0, 0));
   a.foot_places = foot_places(m, roles, labels.feet);
   a.phase = analyse_phase(a.contact, a.feet, dt, a.foot_places);
   if (!a.phase.valid || a.phase.nearest_gait.empty()) {

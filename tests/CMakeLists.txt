@@ -9,8 +9,8 @@ target_compile_definitions(motion_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURR
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(motion_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
-add_executable(cli_tests app/cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE puppetry::motion GTest::gtest_main)
+add_executable(cli_tests app/cli_test.cpp app/cli_retarget_test.cpp)
+target_link_libraries(cli_tests PRIVATE puppetry::motion nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PUPPETRY_BIN="$<TARGET_FILE:puppetry>")
 add_dependencies(cli_tests puppetry)
@@ -34,6 +34,12 @@ target_link_libraries(metrics_tests PRIVATE puppetry::metrics puppetry::models n
 target_compile_definitions(metrics_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(metrics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+add_executable(transfer_tests transfer/transfer_test.cpp)
+target_link_libraries(transfer_tests PRIVATE puppetry::transfer GTest::gtest_main)
+target_compile_definitions(transfer_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(transfer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 if(TARGET puppetry_retarget)
   add_executable(retarget_tests retarget/topology_test.cpp retarget/features_test.cpp retarget/autoencoder_test.cpp)

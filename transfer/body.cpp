@@ -1,0 +1,91 @@
+#include "transfer/body.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "motion/bvh.h"
+#include "motion/contacts.h"
+#include "motion/edit.h"
+#include "motion/error.h"
+#include "motion/fk.h"
+#include "motion/normalise.h"
+
+namespace puppetry::transfer {
+
+std::optional<double> facing_yaw_rad(const motion::Skeleton& skeleton, const motion::Roles& roles,
+                                     const motion::Vec3* positions) {
+  motion::Vec3 left = motion::Vec3::Zero(), right = motion::Vec3::Zero();
+  int nl = 0, nr = 0;
+  // Feet are the steadiest witnesses of the body's sides; other limbs only when there are no sided feet.
+  for (int pass = 0; pass < 2 && (nl == 0 || nr == 0); ++pass) {
+    left.setZero(), right.setZero(), nl = nr = 0;
+    for (const motion::Effector& e : roles.effectors) {
+      if (e.side == motion::Side::Center || (pass == 0 && !e.foot)) continue;
+      const std::vector<int> chain = skeleton.limb_chain(e.joint);
+      const motion::Vec3& p = positions[chain.back()];
+      if (e.side == motion::Side::Left) left += p, ++nl;
+      else right += p, ++nr;
+    }
+  }
+  if (nl == 0 || nr == 0) return std::nullopt;
+  const motion::Vec3 lateral = left / nl - right / nr;
+  const double fx = -lateral.z(), fz = lateral.x();  // lateral × up
+  if (std::hypot(fx, fz) < 1e-6) return std::nullopt;
+  return std::atan2(fx, fz);
+}
+
+motion::Motion on_standing_skeleton(const motion::Motion& m, const motion::Roles& roles, int* rest_frame) {
+  int best = 0;
+  if (!roles.feet().empty() && m.frame_count() > 1) {
+    const motion::ContactLabels labels = motion::label_contacts(m, roles);
+    int most = -1;
+    for (int f = 0; f < m.frame_count(); ++f) {
+      int down = 0;
+      for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
+      if (down > most) most = down, best = f;
+    }
+  }
+  const motion::Poses poses = motion::forward_kinematics(motion::crop(m, best, best + 1));
+  const double yaw = facing_yaw_rad(m.skeleton, roles, poses.positions.data()).value_or(0);
+  // Turned to face +Z, rested on that frame, turned back: the world motion is unchanged.
+  motion::Motion out = motion::rotate_about_up(motion::rest_from_frame(motion::rotate_about_up(m, -yaw), best), yaw);
+  motion::stand_at_origin(out.skeleton);
+  out.sync_static_translations();
+  if (rest_frame) *rest_frame = best;
+  return out;
+}
+
+motion::Skeleton standing_skeleton(const motion::Motion& m, const motion::Roles& roles, int* rest_frame) {
+  return on_standing_skeleton(m, roles, rest_frame).skeleton;
+}
+
+Body body_of_clip(const motion::Motion& m, const motion::Roles& roles, const std::string& name) {
+  Body b;
+  b.name = name;
+  b.skeleton = standing_skeleton(m, roles, &b.rest_frame);
+  b.roles = roles;
+  b.leg_length_m = motion::leg_length(b.skeleton, roles);
+  return b;
+}
+
+Body load_body(const std::string& spec, const std::string& roles_file) {
+  const std::filesystem::path path(spec);
+  if (path.extension() != ".bvh") {
+    Body b;
+    models::Creature c = models::load_creature(spec);
+    b.name = c.plan.name;
+    b.skeleton = c.skeleton;
+    b.roles = c.roles();
+    b.leg_length_m = c.leg_length_m;
+    b.creature = std::move(c);
+    return b;
+  }
+  const motion::Motion m = motion::normalise(motion::read_bvh(spec));
+  motion::RoleOverrides overrides;
+  if (!roles_file.empty()) overrides = motion::RoleOverrides::read(roles_file);
+  const motion::Roles roles = motion::detect_roles(m, roles_file.empty() ? nullptr : &overrides);
+  if (roles.feet().empty()) throw motion::Error(spec + ": no feet found; give a roles file");
+  return body_of_clip(m, roles, path.stem().string());
+}
+
+}  // namespace puppetry::transfer

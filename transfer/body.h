@@ -1,0 +1,44 @@
+// The bodies a retarget moves between: a skeleton whose zero pose stands at rest facing +Z on the
+// floor, its roles and its Froude scale. A target is a built-in creature, a body plan or a BVH
+// file of the species (its frame with the most feet down becomes the rest pose).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "models/creature.h"
+#include "motion/motion.h"
+#include "motion/roles.h"
+
+namespace puppetry::transfer {
+
+struct Body {
+  std::string name;            // the creature's name or the file's stem
+  motion::Skeleton skeleton;   // meters, Y-up; zero pose standing, facing +Z, lowest point on y = 0
+  motion::Roles roles;
+  double leg_length_m = 0;     // a creature's hip height, else the mean limb length of the feet (as validate)
+  std::optional<models::Creature> creature;  // built-in and body-plan bodies: what the gait method drives
+  int rest_frame = -1;         // BVH bodies: the frame whose pose is the rest pose
+};
+
+// Yaw (radians about +Y, 0 facing +Z) of a pose: the mean root of the left limbs minus that of the
+// right ones is the body's left; forward is left × up. `positions` as FK's points. nullopt when the
+// roles have no sided limbs or they stand on one vertical line.
+std::optional<double> facing_yaw_rad(const motion::Skeleton& skeleton, const motion::Roles& roles,
+                                     const motion::Vec3* positions);
+
+// The skeleton of a canonical clip standing: its frame with the most feet down (the first such) as
+// the zero pose, turned to face +Z, standing at the origin on the floor.
+motion::Skeleton standing_skeleton(const motion::Motion& motion, const motion::Roles& roles, int* rest_frame = nullptr);
+
+// The same world motion on that standing skeleton.
+motion::Motion on_standing_skeleton(const motion::Motion& motion, const motion::Roles& roles, int* rest_frame = nullptr);
+
+// A body from a built-in creature name, a body plan (.toml) or a BVH file. `roles_file` overrides
+// the detected roles of a BVH body. Throws motion::Error naming the input.
+Body load_body(const std::string& spec, const std::string& roles_file = "");
+
+// The body of a canonical clip (its own skeleton, standing), with `roles` already detected.
+Body body_of_clip(const motion::Motion& motion, const motion::Roles& roles, const std::string& name);
+
+}  // namespace puppetry::transfer

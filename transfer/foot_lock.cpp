@@ -1,0 +1,58 @@
+#include "transfer/foot_lock.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "motion/fk.h"
+
+namespace puppetry::transfer {
+
+int lock_stances(FootGoals& g, int release_frames) {
+  int spans = 0;
+  const int K = static_cast<int>(g.feet.size());
+  for (int k = 0; k < K; ++k) {
+    int f = 0;
+    while (f < g.frames) {
+      if (!g.down(k, f)) {
+        ++f;
+        continue;
+      }
+      motion::Vec3 held = g.at(f, k);
+      held.y() = g.ground_height_m[k];
+      int end = f;
+      while (end < g.frames && g.down(k, end)) g.at(end++, k) = held;
+      ++spans;
+      // The free path has drifted from the held point meanwhile: ease the difference out.
+      if (end < g.frames) {
+        const motion::Vec3 drift = held - g.at(end, k);
+        for (int r = 0; r < release_frames && end + r < g.frames && !g.down(k, end + r); ++r) {
+          const double u = (r + 1.0) / (release_frames + 1.0), w = 1 - u * u * (3 - 2 * u);
+          motion::Vec3 horizontal = drift;
+          horizontal.y() = 0;
+          g.at(end + r, k) += w * horizontal;
+        }
+      }
+      f = end;
+    }
+  }
+  return spans;
+}
+
+motion::IkSummary reach_goals(motion::Motion& m, const FootGoals& g, const ReachOptions& o) {
+  double top = 0;
+  for (const motion::Vec3& p : m.skeleton.rest_positions()) top = std::max(top, p.y());
+  motion::IkOptions ik;
+  ik.position_weight_per_m = o.position_weight_per_height / std::max(top, 1e-3);
+  ik.max_iterations = o.iterations;
+  ik.threads = o.threads;
+  ik.movable.assign(m.joint_count(), false);
+  for (int foot : g.feet) {
+    for (int j : m.skeleton.limb_chain(foot)) ik.movable[j] = j != 0 && m.skeleton.joints[j].has_rotation();
+  }
+  motion::IkTargets targets;
+  targets.joints = g.feet;
+  targets.positions_m = g.goal_m;
+  return motion::solve_ik(m, targets, ik);
+}
+
+}  // namespace puppetry::transfer

@@ -1,0 +1,37 @@
+// Foot locking ("speed planting"): each foot's goal held where it touched down for as long as it is
+// down, let go smoothly after lift-off, then the whole-skeleton IK (motion/ik.h) to reach the goals.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "motion/ik.h"
+#include "motion/motion.h"
+
+namespace puppetry::transfer {
+
+struct FootGoals {
+  std::vector<int> feet;               // joints
+  int frames = 0;
+  std::vector<motion::Vec3> goal_m;    // [frame * feet + foot], world
+  std::vector<uint8_t> contact;        // [foot * frames + frame], 1 down
+  std::vector<double> ground_height_m; // per foot: the joint's height when standing on the floor
+  motion::Vec3& at(int frame, int foot) { return goal_m[static_cast<size_t>(frame) * feet.size() + foot]; }
+  bool down(int foot, int frame) const { return contact[static_cast<size_t>(foot) * frames + frame] != 0; }
+};
+
+// Holds every contact span's goal at its first frame's, on the ground; over `release_frames`
+// after lift-off the goal eases from the held point back to its own path. Returns the span count.
+int lock_stances(FootGoals& goals, int release_frames);
+
+struct ReachOptions {
+  int iterations = 10;
+  int threads = 1;
+  double position_weight_per_height = 20;  // against the IK's 0.1 per radian of turning
+};
+
+// Turns the joints of each foot's limb (motion::Skeleton::limb_chain) toward the goals; the trunk
+// keeps its pose, so the legs, not the spine, take up what the goals ask (a whole-body solve bent
+// a dog's spine toward its forepaws frame by frame and doubled the clip's jitter).
+motion::IkSummary reach_goals(motion::Motion& motion, const FootGoals& goals, const ReachOptions& options);
+
+}  // namespace puppetry::transfer

@@ -1,0 +1,37 @@
+#include "transfer/retarget.h"
+
+#include <cmath>
+
+#include "motion/error.h"
+#include "transfer/gait_transfer.h"
+
+namespace puppetry::transfer {
+
+std::vector<std::string> method_names() { return {"kinematic", "gait"}; }
+
+void RetargetOptions::validate() const {
+  auto fail = [](const std::string& field, const std::string& why) { throw motion::Error("retarget option " + field + ": " + why); };
+  if (method != "kinematic" && method != "gait") fail("--method", "'" + method + "' is not a method (kinematic, gait)");
+  if (!(fps == 0 || (fps >= 1 && fps <= 1000))) fail("--fps", "must be in [1, 1000] (0: the source's)");
+  if (!(stride_warp >= 0.25 && stride_warp <= 4)) fail("--stride-warp", "must be in [0.25, 4]");
+  if (!(ik_iterations >= 1 && ik_iterations <= 100)) fail("--ik-iterations", "must be in [1, 100]");
+  if (threads < 0) fail("--threads", "must be 0 (every core) or more");
+}
+
+RetargetResult retarget(const motion::Motion& source, const Body& sb, const Body& tb, const Correspondence& c,
+                        const RetargetOptions& o) {
+  o.validate();
+  if (sb.roles.feet().empty()) throw motion::Error(sb.name + ": no feet found in the source; give --roles");
+  if (tb.roles.feet().empty()) throw motion::Error(tb.name + ": the target has no feet");
+  if (source.duration_s() < kMinSourceSeconds) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%d frames (%.2f s)", source.frame_count(), source.duration_s());
+    throw motion::Error(sb.name + ": the source is too short for a stride: " + buf + "; at least " +
+                        std::to_string(kMinSourceSeconds).substr(0, 3) + " s are needed");
+  }
+  if (!(sb.leg_length_m > 0)) throw motion::Error(sb.name + ": no feet found with a leg above them (leg length 0); give --roles");
+  if (!(tb.leg_length_m > 0)) throw motion::Error(tb.name + ": the target's feet have no leg above them (leg length 0)");
+  return o.method == "gait" ? retarget_gait(source, sb, tb, o) : retarget_kinematic(source, sb, tb, c, o);
+}
+
+}  // namespace puppetry::transfer
