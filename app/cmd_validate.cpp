@@ -101,6 +101,7 @@ metrics::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string&
       return true;
     };
   }
+  ao.froude_leg_m = target.leg_m;
   metrics::ClipAnalysis a = metrics::analyse_clip(target.motion, target.spec, target.roles, ao);
   if (a.search) {
     std::fprintf(stderr, "%s: search kept it up %d/%d frames (plain tracking %d) in %.1f s: %ld trials, %d backtracks, %.0f steps/s\n",
@@ -110,6 +111,7 @@ metrics::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string&
   metrics::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
   if (!o.source.empty()) {
     const Subject source = subject_of(o.source, o.source_creature, o.frame, false, true);
+    ao.froude_leg_m = source.leg_m;
     const metrics::ClipAnalysis s = metrics::analyse_clip(source.motion, source.spec, source.roles, ao);
     metrics::compare_with_source(a, s, target.leg_m, source.leg_m);
   }

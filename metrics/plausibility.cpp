@@ -247,7 +247,9 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
   const double speed = path_speed_m_s(m);  // along the path travelled, not the net displacement
   a.metrics.push_back(graded("stride_frequency", "Hz", "mean stride frequency of the stepping feet", stepping ? hz / stepping : 0, 0, 0));
   a.metrics.push_back(graded("duty_factor", "", "mean fraction of the time each foot is down", duty, 0, 0));
-  a.metrics.push_back(graded("froude", "", "v²/(g·leg) from the root's mean speed along its path", speed * speed / (kG * leg), 0, 0));
+  const double froude_leg = o.froude_leg_m > 0 ? o.froude_leg_m : leg;
+  a.metrics.push_back(graded("froude", "", "v²/(g·leg) from the root's mean speed along its path, leg the hip height",
+                             speed * speed / (kG * froude_leg), 0, 0));
   a.foot_places = foot_places(m, roles, labels.feet);
   a.phase = analyse_phase(a.contact, a.feet, dt, a.foot_places);
   if (!a.phase.valid || a.phase.nearest_gait.empty()) {
@@ -278,7 +280,9 @@ void compare_with_source(ClipAnalysis& target, const ClipAnalysis& source, doubl
                                   ft->value / fs->value / predicted));
   }
   const Metric *vt = target.find("froude"), *vs = source.find("froude");
-  if (vt && vs && vs->value > 1e-4) target.metrics.push_back(band("speed_ratio", "target/source Froude number", vt->value / vs->value));
+  // Both standing or shuffling (Froude under 0.01, a human at 0.3 m/s): a ratio of two near-zero speeds says nothing.
+  if (vt && vs && (vs->value >= 0.01 || vt->value >= 0.01))
+    target.metrics.push_back(band("speed_ratio", "target/source Froude number", vt->value / std::max(vs->value, 1e-4)));
   // Contact patterns of matching feet, each clip on its own stride cycles.
   auto stride_hz = [](const ClipAnalysis& c) {
     if (c.phase.valid) return c.phase.frequency_hz;

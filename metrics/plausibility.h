@@ -84,6 +84,9 @@ struct AnalysisOptions {
   sim::SearchOptions search_options;
   sim::SearchProgress search_progress;
   double support_height_m = 0.03;  // the search may stand on soles this close to the floor (sim::support_labels)
+  // The Froude scale of the froude metric (a creature's hip height, as gaits and retargets use);
+  // 0: the mean limb length of the feet.
+  double froude_leg_m = 0;
 };
 
 // `motion` canonical (normalise()), `spec` its body (models::body_spec), `roles` its roles with one

@@ -33,13 +33,23 @@ class FrameSolver {
         tolerance_rad_(options.step_tolerance_rad),
         joints_(motion.joint_count()) {
     slot_.assign(joints_, -1);
+    limited_.assign(joints_, false);
+    if (!options.ranges.empty()) {
+      ranges_ = options.ranges;
+      for (int k = 0; k < joints_; ++k) {
+        orders_.push_back(motion.skeleton.joints[k].rotation_order());
+        for (int a = 0; a < 3; ++a) limited_[k] = limited_[k] || ranges_[k].lo_rad[a] > -kPi || ranges_[k].hi_rad[a] < kPi;
+      }
+    }
     int n = 0;
     for (int k = 0; k < joints_; ++k)
       if (options.movable.empty() ? k > 0 : options.movable[k]) slot_[k] = n++;
     // A target moves with every movable joint above it (its own rotation moves only what hangs below).
+    // An end site moves with its joint's own rotation too.
     for (int e : targets.joints) {
       std::vector<int> chain;
-      for (int k = motion.skeleton.joints[e].parent; k >= 0; k = motion.skeleton.joints[k].parent)
+      const int first = e < joints_ ? motion.skeleton.joints[e].parent : motion.skeleton.end_sites[e - joints_].parent;
+      for (int k = first; k >= 0; k = motion.skeleton.joints[k].parent)
         if (slot_[k] >= 0) chain.push_back(k);
       ancestors_.push_back(chain);
     }
@@ -47,7 +57,7 @@ class FrameSolver {
     jacobian_.resize(3 * static_cast<int>(targets.joints.size()), 3 * n);
     gradient_.resize(3 * n);
     global_.resize(joints_);
-    position_.resize(joints_);
+    position_.resize(joints_ + motion.skeleton.end_sites.size());
     prior_.resize(joints_);
     current_.resize(joints_);
   }
@@ -80,8 +90,11 @@ class FrameSolver {
         Eigen::VectorXd step = -(gradient_ - w_p2_ * jacobian_.transpose() * small.ldlt().solve(jg)) / a;
         largest_rad = step.cwiseAbs().maxCoeff();
         if (largest_rad > kMaxTurnRad) step *= kMaxTurnRad / largest_rad, largest_rad = kMaxTurnRad;
-        for (int k = 0; k < joints_; ++k)
-          if (slot_[k] >= 0) current_[k] = normalize(mul(start_[k], from_rotation_vector(step.segment<3>(3 * slot_[k]))));
+        for (int k = 0; k < joints_; ++k) {
+          if (slot_[k] < 0) continue;
+          current_[k] = normalize(mul(start_[k], from_rotation_vector(step.segment<3>(3 * slot_[k]))));
+          if (limited_[k]) current_[k] = within_range(k, current_[k], start_[k]);
+        }
         const double trial = evaluate(f, target);
         if (trial <= cost) {
           improved = true;
@@ -119,6 +132,8 @@ class FrameSolver {
       }
       if (slot_[k] >= 0) turn_.segment<3>(3 * slot_[k]) = rotation_vector(mul(conjugate(prior_[k]), current_[k]));
     }
+    const std::vector<EndSite>& sites = motion_.skeleton.end_sites;
+    for (size_t e = 0; e < sites.size(); ++e) position_[joints_ + e] = position_[sites[e].parent] + rotate(global_[sites[e].parent], sites[e].offset);
     double cost = 0;
     for (size_t i = 0; i < targets_.joints.size(); ++i) cost += w_p2_ * (position_[targets_.joints[i]] - target[i]).squaredNorm();
     return cost + w_r2_ * turn_.squaredNorm();
@@ -142,6 +157,17 @@ class FrameSolver {
     }
   }
 
+  // `q` with each Euler angle of joint k (its channel order, the branch nearest `near`'s) clamped to its range.
+  Quat within_range(int k, const Quat& q, const Quat& near) const {
+    const EulerOrder& order = orders_[k];
+    Vec3 angles = to_euler(q, order, to_euler(near, order));
+    for (int i = 0; i < 3; ++i) {
+      const int axis = order.axes[i];
+      angles[i] = std::clamp(angles[i], ranges_[k].lo_rad[axis], ranges_[k].hi_rad[axis]);
+    }
+    return from_euler(angles, order);
+  }
+
   const Motion& motion_;
   const IkTargets& targets_;
   double w_p2_, w_r2_;  // the weights squared
@@ -155,6 +181,9 @@ class FrameSolver {
   Eigen::VectorXd gradient_;
   std::vector<Quat> global_, prior_, current_, start_;  // current_: local rotations being solved
   std::vector<Vec3> position_;
+  std::vector<bool> limited_;                // per joint: its step is projected into its ranges
+  std::vector<IkOptions::Range> ranges_;
+  std::vector<EulerOrder> orders_;
 };
 
 }  // namespace
@@ -171,10 +200,22 @@ void validate_ik(const Motion& motion, const IkTargets& targets, const IkOptions
     throw Error("ik: step_tolerance_rad must be finite and not negative");
   if (!options.movable.empty() && static_cast<int>(options.movable.size()) != J)
     throw Error("ik: movable has " + std::to_string(options.movable.size()) + " entries for a skeleton of " + std::to_string(J) + " joints");
-  std::vector<bool> seen(J, false);
+  if (!options.ranges.empty() && static_cast<int>(options.ranges.size()) != J)
+    throw Error("ik: ranges has " + std::to_string(options.ranges.size()) + " entries for a skeleton of " + std::to_string(J) + " joints");
+  for (size_t j = 0; j < options.ranges.size(); ++j)
+    for (int a = 0; a < 3; ++a)
+      if (!(options.ranges[j].lo_rad[a] <= options.ranges[j].hi_rad[a]))
+        throw Error("ik: the range of " + motion.skeleton.joints[j].name + " about its " + "xyz"[a] + " axis is empty or not a number");
+  const int points = J + static_cast<int>(motion.skeleton.end_sites.size());
+  auto point_name = [&](int p) {
+    return p < J ? motion.skeleton.joints[p].name : motion.skeleton.joints[motion.skeleton.end_sites[p - J].parent].name + "_end";
+  };
+  std::vector<bool> seen(points, false);
   for (int j : targets.joints) {
-    if (j < 0 || j >= J) throw Error("ik: target joint " + std::to_string(j) + " is not in the " + std::to_string(J) + "-joint skeleton");
-    if (seen[j]) throw Error("ik: joint " + motion.skeleton.joints[j].name + " has two targets");
+    if (j < 0 || j >= points)
+      throw Error("ik: target point " + std::to_string(j) + " is not in the skeleton (" + std::to_string(J) + " joints, " +
+                  std::to_string(points - J) + " end sites)");
+    if (seen[j]) throw Error("ik: point " + point_name(j) + " has two targets");
     seen[j] = true;
   }
   const size_t expected = static_cast<size_t>(motion.frame_count()) * targets.joints.size();
@@ -183,7 +224,7 @@ void validate_ik(const Motion& motion, const IkTargets& targets, const IkOptions
                 " frames of " + std::to_string(targets.joints.size()) + " targets (expected " + std::to_string(expected) + ")");
   for (size_t i = 0; i < targets.positions_m.size(); ++i)
     if (!targets.positions_m[i].allFinite())
-      throw Error("ik: the target of " + motion.skeleton.joints[targets.joints[i % targets.joints.size()]].name + " at frame " +
+      throw Error("ik: the target of " + point_name(targets.joints[i % targets.joints.size()]) + " at frame " +
                   std::to_string(i / targets.joints.size()) + " is not finite");
 }
 

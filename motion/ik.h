@@ -14,8 +14,9 @@
 
 namespace puppetry::motion {
 
-// The joints that have targets and where they should be, in world metres, for every frame:
-// positions_m[frame * joints.size() + i] is joints[i]'s.
+// The points that have targets and where they should be, in world metres, for every frame:
+// positions_m[frame * joints.size() + i] is joints[i]'s. Points are numbered as FK's: joints, then
+// end sites (joint_count() + e), so a sole that is an end site (a hexapod's tibia tip) can be placed.
 struct IkTargets {
   std::vector<int> joints;
   std::vector<Vec3> positions_m;
@@ -30,6 +31,13 @@ struct IkOptions {
   // Per joint, whether it may turn; empty: every joint but the root (the root's rotation is
   // then the caller's to set, as its position is).
   std::vector<bool> movable;
+  // Per joint (empty, or one per joint): the range of its turn about each of its local axes
+  // (x, y, z), read as the Euler angles of its channel order, as MuJoCo's hinges read them. Every
+  // step is projected into them; a joint whose ranges are whole circles is left free.
+  struct Range {
+    std::array<double, 3> lo_rad{-kPi, -kPi, -kPi}, hi_rad{kPi, kPi, kPi};
+  };
+  std::vector<Range> ranges;
 };
 
 struct IkSummary {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Sets up (packages + Release build) and runs the main job: a small built-in data set of matched
-# human and dog gaits (BVH, stick-figure strips, manifest) with its summary, a few more creatures
-# and gaits, and the shared mocap when it is there. Usage: scripts/demo.sh
+# Sets up (packages + Release build) and runs the main job, a newcomer's first minutes: a built-in
+# data set of matched human and dog gaits, a human driving the dog (both methods, validated), the
+# dog driving the human and the human a hexapod, and with the shared mocap, real clips retargeted
+# and the yardstick over all of them. The long tour is scripts/tour.sh. Usage: scripts/demo.sh
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/setup.sh" "$top/build" >/dev/null
@@ -26,6 +27,14 @@ echo "== physics: the dog's MuJoCo model, and a validation of the dog trot again
 "$puppetry" model --creature dog -o "$out/dog.xml"
 "$puppetry" validate "$out/dataset/dog_trot_fr0.45_ph0.00.bvh" --creature dog \
   --source "$out/dataset/human_jog_fr0.45_ph0.00.bvh" --source-creature human -o "$out/validate_dog_trot"
+echo
+echo "== retargeting: a human walk drives the dog (kinematic and gait methods), each validated against it"
+for method in kinematic gait; do
+  "$puppetry" retarget builtin:human-walk --to dog --method "$method" -o "$out/human_to_dog_$method.bvh" \
+    --strip "$out/human_to_dog_$method.svg" --validate "$out/human_to_dog_$method"
+done
+"$puppetry" retarget builtin:dog-trot --to human -o "$out/dog_to_human.bvh" --strip "$out/dog_to_human.svg"
+"$puppetry" retarget builtin:human-walk --to hexapod --method gait -o "$out/human_to_hexapod.bvh" --strip "$out/human_to_hexapod.svg"
 data=${PUPPETRY_DATA:-$top/../shared/data}
 if [ -d "$data" ]; then
   echo
@@ -35,22 +44,14 @@ if [ -d "$data" ]; then
     "$top/models/creatures/examples/fox.toml" > "$out/fox.toml"
   "$puppetry" gait --creature "$out/fox.toml" --gait trot --seconds 6 -o "$out/fox_trot.bvh" --strip "$out/fox_trot.svg"
   "$puppetry" strip "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_D1_047z.svg"
-  echo "== validation of every real dog clip (reports in $out/validate_mann/index.html)"
-  "$puppetry" validate --batch "$data/mann-dog/bvh" -o "$out/validate_mann" 2>/dev/null
-  echo "== the MANN walk tracked without help for its whole 17.6 s by the search (a few minutes on two cores)"
-  "$puppetry" validate "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" --search -o "$out/validate_mann_walk_search"
-  echo "== the dog's autoencoder: 5 minutes of training on MANN (split by file), its test errors, a test clip decoded"
-  # Held out by name, so that every gait (the gallop too) is also in the training files, and two of
-  # the four walk/trot clips (D1_008, D1_009) train. Pose jitter: the test walk holds its neck 8–10°
-  # from the walking training clips' (mean Euler channels), a posture no training clip shows.
-  "$puppetry" train-ae --data "$data/mann-dog/bvh" --out "$out/mann_dog.pmodel" --minutes 5 --batch 32 --species mann-dog \
-    --test D1_047z_KAN01_004.bvh D1_010_KAN01_002.bvh --validation D1_007_KAN01_001.bvh \
-    --speeds 0.8,1,1.25 --pose-jitter 8 --json "$out/mann_dog_train.json"
-  "$puppetry" eval-ae --model "$out/mann_dog.pmodel" "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" --joints
-  "$puppetry" reconstruct --model "$out/mann_dog.pmodel" "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_decoded.bvh"
-  "$puppetry" strip "$out/mann_dog_decoded.bvh" -o "$out/mann_dog_decoded.svg"
-  # The network's output before the root and end effectors are pinned to the input: its paws float.
-  "$puppetry" reconstruct --no-ik --model "$out/mann_dog.pmodel" "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_network.bvh"
-  "$puppetry" strip "$out/mann_dog_network.bvh" -o "$out/mann_dog_network.svg"
+  echo "== real mocap retargeted: a CMU walk and run drive the dog, the MANN walk drives the human"
+  "$puppetry" retarget "$data/cmu-cgspeed-mb/07_04.bvh" --to dog -o "$out/cmu_walk_to_dog.bvh" \
+    --strip "$out/cmu_walk_to_dog.svg" --validate "$out/cmu_walk_to_dog"
+  "$puppetry" retarget "$data/cmu-cgspeed-mb/09_01.bvh" --to dog --method gait -o "$out/cmu_run_to_dog.bvh" \
+    --strip "$out/cmu_run_to_dog.svg" --validate "$out/cmu_run_to_dog"
+  "$puppetry" retarget "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" --to human -o "$out/mann_walk_to_human.bvh" \
+    --strip "$out/mann_walk_to_human.svg"
+  echo "== the yardstick: both methods on held-out pairs and every shared clip ($out/eval/index.html)"
+  "$puppetry" eval-retarget --data "$data" -o "$out/eval" 2>/dev/null
 fi
 echo "demo outputs in $out (open the .svg strips and report.html files in a browser)" >&2

@@ -12,6 +12,18 @@
 
 namespace puppetry::transfer {
 
+namespace {
+
+// The limb's first joint that stands off the trunk (CMU's hip joints sit on the hips).
+int limb_base(const motion::Skeleton& skeleton, int tip) {
+  const std::vector<int> chain = skeleton.limb_chain(tip);
+  size_t k = chain.size() - 1;
+  while (k > 0 && skeleton.bone_length(chain[k]) < 1e-6) --k;
+  return chain[k];
+}
+
+}  // namespace
+
 std::optional<double> facing_yaw_rad(const motion::Skeleton& skeleton, const motion::Roles& roles,
                                      const motion::Vec3* positions) {
   motion::Vec3 left = motion::Vec3::Zero(), right = motion::Vec3::Zero();
@@ -21,8 +33,7 @@ std::optional<double> facing_yaw_rad(const motion::Skeleton& skeleton, const mot
     left.setZero(), right.setZero(), nl = nr = 0;
     for (const motion::Effector& e : roles.effectors) {
       if (e.side == motion::Side::Center || (pass == 0 && !e.foot)) continue;
-      const std::vector<int> chain = skeleton.limb_chain(e.joint);
-      const motion::Vec3& p = positions[chain.back()];
+      const motion::Vec3& p = positions[limb_base(skeleton, e.joint)];
       if (e.side == motion::Side::Left) left += p, ++nl;
       else right += p, ++nr;
     }
@@ -59,12 +70,22 @@ motion::Skeleton standing_skeleton(const motion::Motion& m, const motion::Roles&
   return on_standing_skeleton(m, roles, rest_frame).skeleton;
 }
 
+double hip_height_m(const motion::Skeleton& standing, const motion::Roles& roles) {
+  const std::vector<motion::Vec3> rest = standing.rest_positions();
+  const std::vector<int> feet = roles.feet();
+  double sum = 0;
+  for (int foot : feet) sum += rest[limb_base(standing, foot)].y();
+  return feet.empty() ? 0 : sum / feet.size();
+}
+
 Body body_of_clip(const motion::Motion& m, const motion::Roles& roles, const std::string& name) {
   Body b;
   b.name = name;
   b.skeleton = standing_skeleton(m, roles, &b.rest_frame);
   b.roles = roles;
-  b.leg_length_m = motion::leg_length(b.skeleton, roles);
+  b.leg_length_m = hip_height_m(b.skeleton, roles);
+  b.soles = roles.feet();
+  if (!(b.leg_length_m > 0)) b.leg_length_m = motion::leg_length(b.skeleton, roles);
   return b;
 }
 
@@ -77,6 +98,17 @@ Body load_body(const std::string& spec, const std::string& roles_file) {
     b.skeleton = c.skeleton;
     b.roles = c.roles();
     b.leg_length_m = c.leg_length_m;
+    for (const models::Creature::Leg& leg : c.legs) b.soles.push_back(leg.tip);
+    if (b.soles.size() != b.roles.feet().size()) b.soles = b.roles.feet();
+    b.joint_ranges.assign(b.skeleton.joint_count(), {});
+    for (const auto& [joint, limit] : c.plan.limits) {
+      const int j = b.skeleton.find(joint);
+      if (j < 0) continue;
+      for (int a = 0; a < 3; ++a) {
+        const std::array<double, 2>& deg = a == 0 ? limit.x_deg : a == 1 ? limit.y_deg : limit.z_deg;
+        b.joint_ranges[j].lo_rad[a] = deg[0] * motion::kDegToRad, b.joint_ranges[j].hi_rad[a] = deg[1] * motion::kDegToRad;
+      }
+    }
     b.creature = std::move(c);
     return b;
   }

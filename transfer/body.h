@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "models/creature.h"
+#include "motion/ik.h"
 #include "motion/motion.h"
 #include "motion/roles.h"
 
@@ -16,9 +17,14 @@ struct Body {
   std::string name;            // the creature's name or the file's stem
   motion::Skeleton skeleton;   // meters, Y-up; zero pose standing, facing +Z, lowest point on y = 0
   motion::Roles roles;
-  double leg_length_m = 0;     // a creature's hip height, else the mean limb length of the feet (as validate)
+  double leg_length_m = 0;     // the Froude scale: mean rest height of the legs' tops (hip_height_m), as creatures have it
   std::optional<models::Creature> creature;  // built-in and body-plan bodies: what the gait method drives
   int rest_frame = -1;         // BVH bodies: the frame whose pose is the rest pose
+  // Per foot (roles.feet() order), the point a foot stands on: a body plan's sole (a hexapod's
+  // tibia tip, an end site), else the foot joint itself. FK numbering: joints, then end sites.
+  std::vector<int> soles;
+  // Per joint, the body plan's joint ranges for the IK (empty without a plan: no limits known).
+  std::vector<motion::IkOptions::Range> joint_ranges;
 };
 
 // Yaw (radians about +Y, 0 facing +Z) of a pose: the mean root of the left limbs minus that of the
@@ -26,6 +32,10 @@ struct Body {
 // roles have no sided limbs or they stand on one vertical line.
 std::optional<double> facing_yaw_rad(const motion::Skeleton& skeleton, const motion::Roles& roles,
                                      const motion::Vec3* positions);
+
+// Mean height over the floor of where each foot's limb leaves the trunk, in the standing rest
+// pose: the creatures' Froude scale, read the same way off any clip.
+double hip_height_m(const motion::Skeleton& standing, const motion::Roles& roles);
 
 // The skeleton of a canonical clip standing: its frame with the most feet down (the first such) as
 // the zero pose, turned to face +Z, standing at the origin on the floor.

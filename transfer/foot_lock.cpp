@@ -45,12 +45,13 @@ motion::IkSummary reach_goals(motion::Motion& m, const FootGoals& g, const Reach
   ik.position_weight_per_m = o.position_weight_per_height / std::max(top, 1e-3);
   ik.max_iterations = o.iterations;
   ik.threads = o.threads;
+  ik.ranges = o.ranges;
   ik.movable.assign(m.joint_count(), false);
   for (int foot : g.feet) {
     for (int j : m.skeleton.limb_chain(foot)) ik.movable[j] = j != 0 && m.skeleton.joints[j].has_rotation();
   }
   motion::IkTargets targets;
-  targets.joints = g.feet;
+  targets.joints = g.soles;
   targets.positions_m = g.goal_m;
   return motion::solve_ik(m, targets, ik);
 }

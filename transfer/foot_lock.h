@@ -11,10 +11,11 @@ namespace puppetry::transfer {
 
 struct FootGoals {
   std::vector<int> feet;               // joints
+  std::vector<int> soles;              // per foot, the point its goal places (FK numbering: a joint, or joints + end site)
   int frames = 0;
   std::vector<motion::Vec3> goal_m;    // [frame * feet + foot], world
   std::vector<uint8_t> contact;        // [foot * frames + frame], 1 down
-  std::vector<double> ground_height_m; // per foot: the joint's height when standing on the floor
+  std::vector<double> ground_height_m; // per foot: its sole's height when standing on the floor
   motion::Vec3& at(int frame, int foot) { return goal_m[static_cast<size_t>(frame) * feet.size() + foot]; }
   bool down(int foot, int frame) const { return contact[static_cast<size_t>(foot) * frames + frame] != 0; }
 };
@@ -27,6 +28,7 @@ struct ReachOptions {
   int iterations = 10;
   int threads = 1;
   double position_weight_per_height = 20;  // against the IK's 0.1 per radian of turning
+  std::vector<motion::IkOptions::Range> ranges;  // the body's joint ranges (empty: none)
 };
 
 // Turns the joints of each foot's limb (motion::Skeleton::limb_chain) toward the goals; the trunk

@@ -198,14 +198,16 @@ RetargetResult retarget_gait(const motion::Motion& source, const Body& sb, const
     const std::vector<motion::Vec3> rest = tb.skeleton.rest_positions();
     FootGoals goals;
     goals.feet = feet;
+    goals.soles = tb.soles;
     goals.frames = out.frame_count();
     goals.contact = labels.contact;
     for (int f = 0; f < out.frame_count(); ++f)
-      for (int foot : feet) goals.goal_m.push_back(op.position(f, foot));
-    for (int foot : feet) goals.ground_height_m.push_back(rest[foot].y());
+      for (int sole : tb.soles) goals.goal_m.push_back(op.position(f, sole));
+    for (int sole : tb.soles) goals.ground_height_m.push_back(rest[sole].y());
     lock_stances(goals, std::max(1, static_cast<int>(std::lround(0.12 * fps))));
     ReachOptions reach;
     reach.iterations = o.ik_iterations, reach.threads = o.threads;
+    reach.ranges = tb.joint_ranges;
     const motion::IkSummary ik = reach_goals(out, goals, reach);
     sum.ik_mean_miss_m = ik.mean_miss_m, sum.ik_max_miss_m = ik.max_miss_m;
   }

@@ -158,7 +158,8 @@ std::vector<double> target_touchdowns(const Body& tb, double froude, std::string
 double frac(double x) { return x - std::floor(x); }
 
 // Where a foot's goal is beyond its leg's reach (97 % of it) from the hip, the body sinks until it
-// is not, as the gait generator does; the sinking is a moving maximum, smoothed, so it never jerks.
+// is not (by a fifth of the leg at most), as the gait generator does; the sinking is a moving
+// maximum, smoothed, so it never jerks.
 void lower_to_reach(motion::Motion& out, const FootGoals& goals, int half_window) {
   const motion::Skeleton& sk = out.skeleton;
   const motion::Poses p = motion::forward_kinematics(out);
@@ -167,12 +168,15 @@ void lower_to_reach(motion::Motion& out, const FootGoals& goals, int half_window
     const std::vector<int> chain = sk.limb_chain(goals.feet[i]);
     double reach = 0;
     for (size_t k = 0; k + 1 < chain.size(); ++k) reach += sk.bone_length(chain[k]);
+    const int J = sk.joint_count();
+    if (goals.soles[i] >= J) reach += sk.end_sites[goals.soles[i] - J].offset.norm();
     reach *= 0.97;
     for (int f = 0; f < goals.frames; ++f) {
       const motion::Vec3 hip = p.position(f, chain.back()), goal = goals.goal_m[static_cast<size_t>(f) * goals.feet.size() + i];
       const double h = std::hypot(hip.x() - goal.x(), hip.z() - goal.z()), up = hip.y() - goal.y();
       const double vertical = h < reach ? std::sqrt(reach * reach - h * h) : 0;
-      drop[f] = std::max(drop[f], std::clamp(up - vertical, 0.0, std::max(0.0, up)));
+      // Sinking helps only so far (a goal beyond the reach sideways is not reached by crouching): a fifth of the leg.
+      drop[f] = std::max(drop[f], std::clamp(up - vertical, 0.0, 0.2 * reach));
     }
   }
   std::vector<double> held(drop.size(), 0.0);
@@ -195,7 +199,7 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
   RetargetSummary& sum = result.summary;
   sum.method = "kinematic";
   const double s = tb.leg_length_m / sb.leg_length_m;
-  const double k = o.froude_time ? std::sqrt(s) : 1.0;
+  const double k = o.froude_time ? std::sqrt(s) : 1.0, k_time = k;
   sum.length_scale = s, sum.time_scale = k;
   motion::Motion src = source;
   src.frame_time_s *= k;
@@ -213,7 +217,16 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
     }
     if (!found) sroles.effectors.push_back({p.source, motion::Role::Other, motion::Side::Center, true, "map"});
   }
-  const motion::ContactLabels labels = motion::label_contacts(src, sroles);
+  // Labelled at the source's own pace (its thresholds are its leg's speeds), then read at the output's times.
+  const motion::ContactLabels own_pace = motion::label_contacts(source, sroles);
+  motion::ContactLabels labels = own_pace;
+  labels.frames = F;
+  labels.contact.assign(own_pace.feet.size() * static_cast<size_t>(F), 0);
+  for (size_t k = 0; k < own_pace.feet.size(); ++k)
+    for (int f = 0; f < F; ++f) {
+      const int at = std::min(own_pace.frames - 1, static_cast<int>(std::lround(f * dt / k_time / source.frame_time_s)));
+      labels.contact[k * F + f] = own_pace.in_contact(static_cast<int>(k), at);
+    }
   const motion::Poses sp = motion::forward_kinematics(src);
   const std::vector<double> yaw = heading_yaw_rad(src, sb.roles, sp);
   std::vector<motion::Quat> heading(F);
@@ -259,6 +272,7 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
   const int K = static_cast<int>(tfeet.size());
   FootGoals goals;
   goals.feet = tfeet;
+  goals.soles = tb.soles;
   goals.frames = F;
   goals.goal_m.assign(static_cast<size_t>(F) * K, motion::Vec3::Zero());
   goals.contact.assign(static_cast<size_t>(F) * K, 0);
@@ -318,8 +332,9 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
     }
     const double peak = lifts.empty() ? 0 : motion::percentile(lifts, 0.95);
     const double lift_scale = peak > 1e-4 ? std::clamp(step_height_m / peak, s, 4 * s) : s;
-    const motion::Vec3 q = trest[tfeet[i]] - trest[0];
-    goals.ground_height_m.push_back(trest[tfeet[i]].y());
+    const int sole = tb.soles[i];
+    const motion::Vec3 q = trest[sole] - trest[0];
+    goals.ground_height_m.push_back(trest[sole].y());
     for (int f = 0; f < F; ++f) {
       const double at = delay[i] > 0 ? frame_at_phase(clock, clock.phase[f] - delay[i]) : f;
       const int a = std::clamp(static_cast<int>(at), 0, F - 1), b = std::min(a + 1, F - 1);
@@ -329,7 +344,7 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
       motion::Vec3 local = q + offset;
       local.y() = 0;
       motion::Vec3 goal = out.translation(f, 0) + motion::rotate(heading[f], local);
-      goal.y() = trest[tfeet[i]].y() + lift_scale * std::max(0.0, r.y() - ground);
+      goal.y() = trest[sole].y() + lift_scale * std::max(0.0, r.y() - ground);
       goals.at(f, i) = goal;
       goals.contact[static_cast<size_t>(i) * F + f] = labels.in_contact(l, std::min(F - 1, static_cast<int>(std::lround(at))));
     }
@@ -345,6 +360,7 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
   ReachOptions reach;
   reach.iterations = o.ik_iterations;
   reach.threads = o.threads;
+  reach.ranges = tb.joint_ranges;
   reach_goals(out, goals, reach);
   // Each foot turns as its driver does (a stepped foot stays level under the heading) and holds
   // its touchdown orientation through a stance, so its toes do not skate while its joint is locked.
@@ -352,6 +368,7 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
     const motion::Poses fk = motion::forward_kinematics(out);
     for (int i = 0; i < K; ++i) {
       const int j = tfeet[i], parent = tb.skeleton.joints[j].parent;
+      if (tb.soles[i] != j) continue;  // a sole below the foot joint: the IK turns the foot to place it
       motion::Quat hold;
       int since_liftoff = release;
       for (int f = 0; f < F; ++f) {
@@ -376,7 +393,7 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
     const int l = static_cast<int>(std::find(own.feet.begin(), own.feet.end(), tfeet[i]) - own.feet.begin());
     for (int f = 0; f < F; ++f) {
       goals.contact[static_cast<size_t>(i) * F + f] = l < static_cast<int>(own.feet.size()) && own.in_contact(l, f);
-      goals.at(f, i) = op.position(f, tfeet[i]);
+      goals.at(f, i) = op.position(f, tb.soles[i]);
     }
   }
   lock_stances(goals, release);

@@ -151,9 +151,63 @@ TEST(Ik, RefusesImpossibleOptionsAndTargetsNamingTheField) {
   refused(bad, {}, "target positions for");
   bad = targets_of(walk, {hand, hand});
   refused(bad, {}, "has two targets");
-  bad.joints = {walk.joint_count()};
+  bad.joints = {walk.joint_count() + static_cast<int>(walk.skeleton.end_sites.size())};  // past the last end site
   bad.positions_m.resize(walk.frame_count());
   refused(bad, {}, "is not in the");
+  o = {};
+  o.ranges.resize(3);
+  refused(t, o, "ranges has 3 entries");
+  o.ranges.assign(walk.joint_count(), {});
+  o.ranges[hand].lo_rad[1] = 1, o.ranges[hand].hi_rad[1] = -1;
+  refused(t, o, "the range of LeftHand about its y axis");
+}
+
+// A sole that is an end site (a hexapod's tibia tip) is a target like a joint: the joint it hangs
+// from turns too.
+TEST(Ik, PlacesAnEndSiteTurningTheJointItHangsFrom) {
+  const motion::Motion walk = test::human_walk(0.5);
+  const int J = walk.joint_count();
+  int site = -1;
+  for (size_t e = 0; e < walk.skeleton.end_sites.size(); ++e)
+    if (walk.skeleton.joints[walk.skeleton.end_sites[e].parent].name == "LeftToeBase") site = J + static_cast<int>(e);
+  ASSERT_GE(site, J);
+  const motion::Poses p = motion::forward_kinematics(walk);
+  motion::IkTargets t;
+  t.joints = {site};
+  for (int f = 0; f < walk.frame_count(); ++f) t.positions_m.push_back(p.position(f, site) + Vec3(0.03, -0.02, 0.02));
+  motion::Motion m = walk;
+  const motion::IkSummary s = motion::solve_ik(m, t, {});
+  EXPECT_LT(s.max_miss_m, 1e-3);
+  const int toe = walk.skeleton.end_sites[site - J].parent;
+  double turned = 0;
+  for (int f = 0; f < m.frame_count(); ++f) turned = std::max(turned, motion::angle_between(m.rotation(f, toe), walk.rotation(f, toe)));
+  EXPECT_GT(turned, 1e-3) << "the toe's own joint takes part";
+}
+
+// Joint ranges: every step is projected into them, so the solution keeps them even where the
+// target asks for more, and misses instead.
+TEST(Ik, KeepsJointRangesAndMissesWhatTheyForbid) {
+  const motion::Motion walk = test::human_walk(0.5);
+  const int hand = walk.skeleton.find("LeftHand"), elbow = walk.skeleton.find("LeftForeArm");
+  const motion::Poses p = motion::forward_kinematics(walk);
+  motion::IkTargets t;
+  t.joints = {hand};
+  const int shoulder = walk.skeleton.find("LeftArm");
+  for (int f = 0; f < walk.frame_count(); ++f)  // the hand brought to the shoulder: the elbow must fold
+    t.positions_m.push_back(p.position(f, shoulder) + 0.3 * (p.position(f, hand) - p.position(f, shoulder)));
+  motion::IkOptions o;
+  o.ranges.assign(walk.joint_count(), {});
+  for (int a = 0; a < 3; ++a) o.ranges[elbow].lo_rad[a] = -0.2, o.ranges[elbow].hi_rad[a] = 0.2;
+  motion::Motion free_arm = walk, held = walk;
+  const motion::IkSummary free_summary = motion::solve_ik(free_arm, t, {});
+  const motion::IkSummary held_summary = motion::solve_ik(held, t, o);
+  EXPECT_LT(free_summary.mean_miss_m, 0.01);
+  EXPECT_GT(held_summary.mean_miss_m, 3 * free_summary.mean_miss_m + 0.01);
+  const motion::EulerOrder order = walk.skeleton.joints[elbow].rotation_order();
+  for (int f = 0; f < held.frame_count(); ++f) {
+    const Vec3 angles = motion::to_euler(held.rotation(f, elbow), order);
+    for (int i = 0; i < 3; ++i) ASSERT_LE(std::abs(angles[i]), 0.2 + 1e-6) << "frame " << f << " angle " << i;
+  }
 }
 
 }  // namespace
