@@ -193,7 +193,9 @@ Runner add_eval_retarget_command(CLI::App& app) {
               const motion::Motion m30 = motion::resample(r.motion, 30);
               const transfer::Realism re = transfer::realism(realism[job.target],
                   transfer::realism_frames(m30, target.roles, motion::leg_length(target.skeleton, target.roles)), 30);
-              row["realism"] = {{"ratio", re.ratio}, {"frechet", re.frechet}, {"windows", re.windows}};
+              // A clip shorter than one window (a second) is not judged: no figure, not a zero.
+              row["realism"] = re.windows > 0 ? Json{{"ratio", re.ratio}, {"frechet", re.frechet}, {"windows", re.windows}}
+                                              : Json{{"ratio", nullptr}, {"frechet", nullptr}, {"windows", 0}};
             }
             if (job.method == "kinematic") try {
               // The round trip onto the source's own body.

@@ -109,7 +109,8 @@ std::string eval_html(const Json& eval) {
     html += "</tr>";
     for (const auto& [method, s] : methods) {
       const Json mean = s.value("mean", Json::object());
-      html += "<tr><td>" + method + (s.value("oracle", false) ? " (oracle)" : "") + "</td><td>" + std::to_string(s.value("clips", 0)) + "</td>";
+      html += "<tr><td>" + method + (s.value("oracle", false) ? " (oracle)" : "") + "</td><td>" + std::to_string(s.value("clips", 0)) +
+              (s.contains("errors") ? " (" + std::to_string(s["errors"].get<int>()) + " errors)" : "") + "</td>";
       if (!truth) html += "<td>" + verdicts(s) + "</td>";
       for (const Column& c : cols) html += "<td>" + cell(mean, c.key, c.format) + "</td>";
       html += "</tr>";

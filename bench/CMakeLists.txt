@@ -9,6 +9,10 @@ target_link_libraries(bench_gait PRIVATE puppetry::models benchmark::benchmark)
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE puppetry::sim benchmark::benchmark)
 
+add_executable(bench_transfer bench_transfer.cpp)
+target_link_libraries(bench_transfer PRIVATE puppetry::transfer benchmark::benchmark)
+target_compile_definitions(bench_transfer PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 if(TARGET puppetry_retarget)
   add_executable(bench_retarget bench_retarget.cpp)
   target_link_libraries(bench_retarget PRIVATE puppetry::retarget benchmark::benchmark)

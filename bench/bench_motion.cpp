@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "bench_data.h"
 #include "motion/bvh.h"
 #include "motion/file_io.h"
 #include "motion/fk.h"
@@ -20,12 +21,7 @@ using namespace puppetry::motion;
 
 namespace {
 
-std::string data_file(const std::string& rel) {
-  const char* env = std::getenv("PUPPETRY_DATA");
-  const std::string root = env && *env ? env : std::string(PUPPETRY_SOURCE_DIR) + "/../shared/data";
-  const std::string path = root + "/" + rel;
-  return std::filesystem::exists(path) ? path : "";
-}
+using puppetry::bench::data_file;
 
 // The file's text, or a 60 s built-in walk written as BVH when the shared data is absent.
 std::string bvh_text(const std::string& rel) {

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 
+#include "bench_data.h"
 #include "motion/bvh.h"
 #include "motion/normalise.h"
 #include "retarget/adamw.h"
@@ -18,10 +19,8 @@ namespace {
 
 using namespace puppetry;
 
-std::string data_root() {
-  const char* env = std::getenv("PUPPETRY_DATA");
-  return env && *env ? env : std::string(PUPPETRY_SOURCE_DIR) + "/../shared/data";
-}
+using bench::data_file;
+using bench::data_root;
 
 retarget::AeModel model_for(const std::string& which) {
   const bool human = which == "cmu";

@@ -43,6 +43,7 @@ std::vector<motion::Vec3> moving_average(const std::vector<motion::Vec3>& v, int
 }
 
 std::vector<motion::Vec3> smoothed_path(const motion::Motion& m, double smooth_s) {
+  smooth_s = std::min(smooth_s, m.duration_s() / 4);  // a short clip (a game loop, a small creature's stride)
   std::vector<motion::Vec3> p(m.frame_count());
   for (int f = 0; f < m.frame_count(); ++f) p[f] = {m.root_position(f).x(), 0, m.root_position(f).z()};
   const int half = std::max(0, static_cast<int>(std::lround(smooth_s / m.frame_time_s / 2)));
@@ -51,7 +52,6 @@ std::vector<motion::Vec3> smoothed_path(const motion::Motion& m, double smooth_s
 
 double path_speed_m_s(const motion::Motion& m, double smooth_s) {
   if (m.frame_count() < 2) return 0;
-  smooth_s = std::min(smooth_s, m.duration_s() / 4);  // a small creature's short clip: a stride is short too
   const std::vector<motion::Vec3> p = smoothed_path(m, smooth_s);
   // The ends average over half a window only, which shortens the path there: measure between them.
   const int n = static_cast<int>(p.size()), half = static_cast<int>(std::lround(smooth_s / m.frame_time_s / 2));

@@ -22,7 +22,8 @@ GaitTiming gait_timing(const motion::ContactLabels& labels, double frame_time_s)
 // Centred moving average over `half` frames each side, the ends over what they have.
 std::vector<motion::Vec3> moving_average(const std::vector<motion::Vec3>& values, int half);
 
-// Horizontal root positions averaged over `smooth_s` (a stride's sway out), per frame.
+// Horizontal root positions averaged over `smooth_s` (a stride's sway out), per frame; over a
+// quarter of the clip at most, so a short clip keeps its travel.
 std::vector<motion::Vec3> smoothed_path(const motion::Motion& motion, double smooth_s = 0.5);
 
 // Mean speed along that path: its length over the clip's duration. A clip walking a full circle

@@ -32,21 +32,23 @@ motion::Motion add_root_motion(const motion::Motion& m, const motion::Roles& rol
     ground[k] = motion::percentile(heights, 0.05);
     swing_range = std::max(swing_range, std::hypot(hi.x() - lo.x(), hi.z() - lo.z()));
   }
-  // The weight is on the foot nearest its floor: the body moves as fast as that foot slides back.
+  // The weight is on the foot nearest its floor: the body moves as fast as that foot slides back,
+  // so it stands still; in flight the body keeps the speed it took off with.
   for (int f = 1; f < F; ++f) {
     size_t low = 0;
     for (size_t k = 1; k < feet.size(); ++k) {
       if (poses.position(f, feet[k]).y() - ground[k] < poses.position(f, feet[low]).y() - ground[low]) low = k;
     }
-    if (poses.position(f, feet[low]).y() - ground[low] > 0.03 * leg_m) continue;  // in flight
+    if (poses.position(f, feet[low]).y() - ground[low] > 0.03 * leg_m) {
+      velocity[f] = velocity[f - 1];
+      continue;
+    }
     motion::Vec3 v = (poses.position(f, feet[low]) - poses.position(f - 1, feet[low])) / m.frame_time_s;
     v.y() = 0;
     velocity[f] = -v;
   }
   // Not stepping in place: the feet do not sweep under the body.
   if (swing_range < 0.2 * leg_m) return m;
-  const int half = std::max(1, static_cast<int>(std::lround(0.15 / m.frame_time_s)));
-  velocity = metrics::moving_average(velocity, half);
   motion::Motion out = m;
   motion::Vec3 travelled = motion::Vec3::Zero();
   for (int f = 1; f < F; ++f) {
