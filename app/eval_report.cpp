@@ -64,27 +64,43 @@ std::vector<std::pair<std::string, std::vector<std::pair<std::string, Json>>>> g
   return out;
 }
 
+// One direction's table as text cells: the header, then a row per method.
+std::vector<std::vector<std::string>> summary_cells(const std::string& direction,
+                                                    const std::vector<std::pair<std::string, Json>>& methods) {
+  const bool truth = direction.rfind("pairs", 0) == 0;
+  const std::vector<Column>& cols = truth ? truth_columns() : real_columns();
+  std::vector<std::vector<std::string>> table(1, {"method", "clips"});
+  if (!truth) table[0].push_back("pass/warn/fail");
+  for (const Column& c : cols) table[0].push_back(c.title);
+  for (const auto& [method, s] : methods) {
+    const Json mean = s.value("mean", Json::object());
+    std::vector<std::string> row = {method + (s.value("oracle", false) ? " (oracle)" : ""),
+                                    std::to_string(s.value("clips", 0)) +
+                                        (s.contains("errors") ? " (" + std::to_string(s["errors"].get<int>()) + " errors)" : "")};
+    if (!truth) row.push_back(verdicts(s));
+    for (const Column& c : cols) row.push_back(cell(mean, c.key, c.format));
+    table.push_back(row);
+  }
+  return table;
+}
+
 }  // namespace
 
 std::string eval_table(const Json& eval) {
   std::string md;
   for (const auto& [direction, methods] : grouped(eval)) {
     const bool truth = direction.rfind("pairs", 0) == 0;
-    const std::vector<Column>& cols = truth ? truth_columns() : real_columns();
-    md += "\n" + direction + (truth ? " (held-out procedural pairs: the truth is the pair's other clip)" : "") + "\n\n| method | clips |";
-    if (!truth) md += " pass/warn/fail |";
-    for (const Column& c : cols) md += std::string(" ") + c.title + " |";
-    md += "\n|---|---|";
-    if (!truth) md += "---|";
-    for (size_t i = 0; i < cols.size(); ++i) md += "---|";
-    md += "\n";
-    for (const auto& [method, s] : methods) {
-      const Json mean = s.value("mean", Json::object());
-      md += "| " + method + (s.value("oracle", false) ? " (oracle)" : "") + " | " + std::to_string(s.value("clips", 0)) +
-            (s.contains("errors") ? " (" + std::to_string(s["errors"].get<int>()) + " errors)" : "") + " |";
-      if (!truth) md += " " + verdicts(s) + " |";
-      for (const Column& c : cols) md += " " + cell(mean, c.key, c.format) + " |";
+    md += "\n" + direction + (truth ? " (held-out procedural pairs: the truth is the pair's other clip)" : "") + "\n\n";
+    const std::vector<std::vector<std::string>> table = summary_cells(direction, methods);
+    for (size_t r = 0; r < table.size(); ++r) {
+      md += "|";
+      for (const std::string& c : table[r]) md += " " + c + " |";
       md += "\n";
+      if (r == 0) {
+        md += "|";
+        for (size_t i = 0; i < table[0].size(); ++i) md += "---|";
+        md += "\n";
+      }
     }
   }
   return md;
@@ -102,17 +118,12 @@ std::string eval_html(const Json& eval) {
           "its ground-truth row is an oracle.</p>";
   for (const auto& [direction, methods] : grouped(eval)) {
     const bool truth = direction.rfind("pairs", 0) == 0;
-    const std::vector<Column>& cols = truth ? truth_columns() : real_columns();
-    html += "<h2>" + motion::xml_escape(direction) + "</h2><table><tr><th>method</th><th>clips</th>";
-    if (!truth) html += "<th>pass/warn/fail</th>";
-    for (const Column& c : cols) html += std::string("<th>") + c.title + "</th>";
-    html += "</tr>";
-    for (const auto& [method, s] : methods) {
-      const Json mean = s.value("mean", Json::object());
-      html += "<tr><td>" + method + (s.value("oracle", false) ? " (oracle)" : "") + "</td><td>" + std::to_string(s.value("clips", 0)) +
-              (s.contains("errors") ? " (" + std::to_string(s["errors"].get<int>()) + " errors)" : "") + "</td>";
-      if (!truth) html += "<td>" + verdicts(s) + "</td>";
-      for (const Column& c : cols) html += "<td>" + cell(mean, c.key, c.format) + "</td>";
+    html += "<h2>" + motion::xml_escape(direction) + "</h2><table>";
+    const std::vector<std::vector<std::string>> table = summary_cells(direction, methods);
+    for (size_t r = 0; r < table.size(); ++r) {
+      const char* tag = r == 0 ? "th" : "td";
+      html += "<tr>";
+      for (const std::string& c : table[r]) html += std::string("<") + tag + ">" + motion::xml_escape(c) + "</" + tag + ">";
       html += "</tr>";
     }
     html += "</table>";
