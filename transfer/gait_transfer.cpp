@@ -100,10 +100,9 @@ std::vector<GaitSpan> gait_spans(const motion::Motion& m, const Body& sb, double
     }
     s.stride_hz = measured ? hz / measured : 0;
     for (int f = std::max(1, r.begin); f < r.end && K > 0; ++f) {
-      if (labels.in_contact(reference, f) && !labels.in_contact(reference, f - 1)) {
-        s.first_touchdown_s = (f - r.begin) * dt;
-        break;
-      }
+      const bool down = labels.in_contact(reference, f), was = labels.in_contact(reference, f - 1);
+      if (down && !was && s.first_touchdown_s < 0) s.first_touchdown_s = (f - r.begin) * dt;
+      if (!down && was && s.first_liftoff_s < 0) s.first_liftoff_s = (f - r.begin) * dt;
     }
     s.duty_factor = duty;
     spans.push_back(s);
@@ -143,7 +142,10 @@ RetargetResult retarget_gait(const motion::Motion& source, const Body& sb, const
       g.stop = i + 1 < spans.size() && !spans[i + 1].stepping;
       // In phase with the source: its reference foot lands when the target's left hind does.
       if (previous == spec->gait_class) g.phase = phase;
-      else if (sp.first_touchdown_s >= 0 && !std::isnan(g.stride_hz)) g.phase = -g.stride_hz * sp.first_touchdown_s * k;
+      else if (!std::isnan(g.stride_hz) && sp.first_touchdown_s >= 0) g.phase = -g.stride_hz * sp.first_touchdown_s * k;
+      // Lift-off comes a duty factor after touchdown: a span that starts mid-stance is placed by it.
+      else if (!std::isnan(g.stride_hz) && sp.first_liftoff_s >= 0)
+        g.phase = (std::isnan(g.duty_factor) ? spec->duty_factor : g.duty_factor) - g.stride_hz * sp.first_liftoff_s * k;
     } else {
       const std::string want = sp.gait_class == models::GaitClass::Sit ? "sit" : "idle";
       for (const models::GaitSpec& cand : models::gaits_for(creature.plan.kind)) {

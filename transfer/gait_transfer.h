@@ -24,6 +24,7 @@ struct GaitSpan {
   // Seconds from the span's start to the first touchdown of the source's left hindmost foot (the
   // foot the generator's phase 0 belongs to); -1 when it does not touch down in the span.
   double first_touchdown_s = -1;
+  double first_liftoff_s = -1;   // the same foot's first lift-off, for a span that starts mid-stance
 };
 
 // Spans of at least `min_span_s` of one activity, in order, covering the clip.

@@ -32,21 +32,29 @@ motion::Motion add_root_motion(const motion::Motion& m, const motion::Roles& rol
     ground[k] = motion::percentile(heights, 0.05);
     swing_range = std::max(swing_range, std::hypot(hi.x() - lo.x(), hi.z() - lo.z()));
   }
-  // The weight is on the foot nearest its floor: the body moves as fast as that foot slides back,
-  // so it stands still; in flight the body keeps the speed it took off with.
-  for (int f = 1; f < F; ++f) {
-    size_t low = 0;
-    for (size_t k = 1; k < feet.size(); ++k) {
-      if (poses.position(f, feet[k]).y() - ground[k] < poses.position(f, feet[low]).y() - ground[low]) low = k;
+  // Each stance (a run of frames near the foot's floor) slides back by what the body should have
+  // travelled: the body's velocity is their mean, by duration, held over the loop.
+  motion::Vec3 pushed = motion::Vec3::Zero();
+  double stance_s = 0;
+  for (size_t k = 0; k < feet.size(); ++k) {
+    for (int f = 0; f < F;) {
+      if (poses.position(f, feet[k]).y() - ground[k] > 0.03 * leg_m) {
+        ++f;
+        continue;
+      }
+      int end = f;
+      while (end < F && poses.position(end, feet[k]).y() - ground[k] <= 0.03 * leg_m) ++end;
+      if (end - f >= 2) {
+        motion::Vec3 slide = (poses.position(end - 1, feet[k]) - poses.position(end - 1, 0)) - (poses.position(f, feet[k]) - poses.position(f, 0));
+        slide.y() = 0;
+        pushed -= slide;
+        stance_s += (end - 1 - f) * m.frame_time_s;
+      }
+      f = end;
     }
-    if (poses.position(f, feet[low]).y() - ground[low] > 0.03 * leg_m) {
-      velocity[f] = velocity[f - 1];
-      continue;
-    }
-    motion::Vec3 v = (poses.position(f, feet[low]) - poses.position(f - 1, feet[low])) / m.frame_time_s;
-    v.y() = 0;
-    velocity[f] = -v;
   }
+  if (stance_s <= 0) return m;
+  velocity.assign(F, pushed / stance_s);
   // Not stepping in place: the feet do not sweep under the body.
   if (swing_range < 0.2 * leg_m) return m;
   motion::Motion out = m;

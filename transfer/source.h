@@ -16,9 +16,9 @@ struct Source {
 };
 
 // An in-place clip (a game loop: it steps but its root stays put, its feet sliding back under it)
-// given the root motion its stance feet imply: the body moves as fast as the foot nearest the floor
-// slides back, so that foot stands still, and keeps its speed through a flight. Feet are down by
-// height here, since sliding feet are never still. Returns the clip
+// given the root motion its stance feet imply: the body moves, at one velocity over the loop, as far
+// as its stances slide back (each stance a run of frames near its foot's floor, by height: sliding
+// feet are never still). Returns the clip
 // unchanged (and false in `added`) when it travels already or does not step.
 motion::Motion add_root_motion(const motion::Motion& motion, const motion::Roles& roles, double leg_m, bool* added = nullptr);
 

@@ -3,6 +3,8 @@
 #include <models/creature.h>
 #include <models/gait.h>
 #include <motion/bvh.h>
+#include <transfer/retarget.h>
+#include <transfer/source.h>
 
 #include <cstdio>
 
@@ -13,5 +15,11 @@ int main() {
   const puppetry::motion::Motion m = puppetry::models::generate_gait(puppetry::models::load_creature("dog"), o).motion;
   const puppetry::motion::Motion back = puppetry::motion::parse_bvh(puppetry::motion::format_bvh(m));
   std::printf("installed puppetry: a %d-frame dog trot round-tripped\n", back.frame_count());
-  return back.frame_count() == m.frame_count() ? 0 : 1;
+  // The installed transfer library: the trot onto the human.
+  const puppetry::transfer::Source source = puppetry::transfer::prepare_source(m, "trot", "", "dog");
+  const puppetry::transfer::Body human = puppetry::transfer::load_body("human");
+  const puppetry::transfer::RetargetResult r =
+      puppetry::transfer::retarget(source.motion, source.body, human, puppetry::transfer::correspond(source.body, human), {});
+  std::printf("installed puppetry: the trot retargeted onto the human, %d frames\n", r.motion.frame_count());
+  return back.frame_count() == m.frame_count() && r.motion.frame_count() > 0 ? 0 : 1;
 }
