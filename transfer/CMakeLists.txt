@@ -1,5 +1,5 @@
 find_package(tomlplusplus REQUIRED)
-add_library(puppetry_transfer analysis.cpp body.cpp correspondence.cpp foot_lock.cpp gait_transfer.cpp kinematic.cpp retarget.cpp source.cpp yardstick.cpp)
+add_library(puppetry_transfer analysis.cpp body.cpp chains.cpp correspondence.cpp foot_lock.cpp gait_transfer.cpp kinematic.cpp retarget.cpp source.cpp yardstick.cpp)
 add_library(puppetry::transfer ALIAS puppetry_transfer)
 set_target_properties(puppetry_transfer PROPERTIES EXPORT_NAME transfer OUTPUT_NAME puppetry_transfer)
 target_include_directories(puppetry_transfer PUBLIC

@@ -1,5 +1,6 @@
 #include "transfer/analysis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -52,5 +53,42 @@ const models::GaitSpec& gait_for_froude(models::BodyKind kind, double froude) {
   }
   return *best;
 }
+
+StrideClock stride_clock(const motion::ContactLabels& labels, int foot, double frame_time_s, double default_period_s) {
+  StrideClock c;
+  const int F = labels.frames;
+  std::vector<int> td;
+  for (int f = 1; f < F; ++f) {
+    if (labels.in_contact(foot, f) && !labels.in_contact(foot, f - 1)) td.push_back(f);
+  }
+  c.phase.resize(F);
+  if (td.size() < 2) {
+    const double first = td.empty() ? 0 : td[0];
+    for (int f = 0; f < F; ++f) c.phase[f] = (f - first) * frame_time_s / default_period_s;
+    return c;
+  }
+  c.stepping = true;
+  size_t i = 0;
+  for (int f = 0; f < F; ++f) {
+    while (i + 2 < td.size() && f >= td[i + 1]) ++i;
+    c.phase[f] = i + static_cast<double>(f - td[i]) / (td[i + 1] - td[i]);
+  }
+  return c;
+}
+
+double frame_at_phase(const StrideClock& c, double phase) {
+  const int F = static_cast<int>(c.phase.size());
+  const double span = c.phase.back() - c.phase.front();
+  if (span > 1) {
+    while (phase < c.phase.front()) phase += std::floor(span);
+    while (phase > c.phase.back()) phase -= std::floor(span);
+  }
+  phase = std::clamp(phase, c.phase.front(), c.phase.back());
+  const auto it = std::lower_bound(c.phase.begin(), c.phase.end(), phase);
+  const int b = std::clamp(static_cast<int>(it - c.phase.begin()), 1, F - 1), a = b - 1;
+  const double d = c.phase[b] - c.phase[a];
+  return a + (d > 0 ? (phase - c.phase[a]) / d : 0);
+}
+
 
 }  // namespace puppetry::transfer

@@ -5,6 +5,7 @@
 
 #include "metrics/gait_timing.h"
 #include "models/gait.h"
+#include "motion/contacts.h"
 #include "motion/fk.h"
 #include "motion/motion.h"
 #include "motion/roles.h"
@@ -24,5 +25,19 @@ std::vector<double> heading_yaw_rad(const motion::Motion& motion, const motion::
 const models::GaitSpec& gait_for_froude(models::BodyKind kind, double froude);
 
 motion::Quat yaw_quat(double yaw_rad);
+
+// A foot's stride clock from its touchdowns: phase in strides at every frame, extrapolated past
+// the first and last with their strides' lengths; with fewer than two touchdowns it runs at
+// `default_period_s` from the first (or frame 0).
+struct StrideClock {
+  std::vector<double> phase;  // per frame
+  bool stepping = false;      // two touchdowns or more
+};
+StrideClock stride_clock(const motion::ContactLabels& labels, int foot, double frame_time_s, double default_period_s);
+
+// The frame (fractional) at which the clock reads `phase`, within the clip: earlier than the
+// clip's start wraps by whole strides.
+double frame_at_phase(const StrideClock& clock, double phase);
+
 
 }  // namespace puppetry::transfer

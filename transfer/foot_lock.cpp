@@ -56,4 +56,36 @@ motion::IkSummary reach_goals(motion::Motion& m, const FootGoals& g, const Reach
   return motion::solve_ik(m, targets, ik);
 }
 
+void lower_to_reach(motion::Motion& out, const FootGoals& goals, int half_window) {
+  const motion::Skeleton& sk = out.skeleton;
+  const motion::Poses p = motion::forward_kinematics(out);
+  std::vector<double> drop(goals.frames, 0.0);
+  for (size_t i = 0; i < goals.feet.size(); ++i) {
+    const std::vector<int> chain = sk.limb_chain(goals.feet[i]);
+    double reach = 0;
+    for (size_t k = 0; k + 1 < chain.size(); ++k) reach += sk.bone_length(chain[k]);
+    const int J = sk.joint_count();
+    if (goals.soles[i] >= J) reach += sk.end_sites[goals.soles[i] - J].offset.norm();
+    reach *= 0.97;
+    for (int f = 0; f < goals.frames; ++f) {
+      const motion::Vec3 hip = p.position(f, chain.back()), goal = goals.goal_m[static_cast<size_t>(f) * goals.feet.size() + i];
+      const double h = std::hypot(hip.x() - goal.x(), hip.z() - goal.z()), up = hip.y() - goal.y();
+      const double vertical = h < reach ? std::sqrt(reach * reach - h * h) : 0;
+      // Sinking helps only so far (a goal beyond the reach sideways is not reached by crouching): a fifth of the leg.
+      drop[f] = std::max(drop[f], std::clamp(up - vertical, 0.0, 0.2 * reach));
+    }
+  }
+  std::vector<double> held(drop.size(), 0.0);
+  const int n = goals.frames;
+  for (int f = 0; f < n; ++f)
+    for (int g = std::max(0, f - half_window); g <= std::min(n - 1, f + half_window); ++g) held[f] = std::max(held[f], drop[g]);
+  for (int f = 0; f < n; ++f) {
+    double sum = 0;
+    int count = 0;
+    for (int g = std::max(0, f - half_window); g <= std::min(n - 1, f + half_window); ++g) sum += held[g], ++count;
+    out.translation(f, 0).y() -= sum / count;
+  }
+}
+
+
 }  // namespace puppetry::transfer

@@ -24,6 +24,12 @@ struct FootGoals {
 // after lift-off the goal eases from the held point back to its own path. Returns the span count.
 int lock_stances(FootGoals& goals, int release_frames);
 
+// Where a foot's goal is beyond its leg's reach (97 % of it, the sole's end site included) from
+// where the limb leaves the trunk, the body sinks until it is not, by a fifth of the leg at most
+// (a goal beyond reach sideways is not reached by crouching), as the gait generator does; the
+// sinking is a moving maximum over ±`half_window` frames, smoothed, so it never jerks.
+void lower_to_reach(motion::Motion& motion, const FootGoals& goals, int half_window);
+
 struct ReachOptions {
   int iterations = 10;
   int threads = 1;
