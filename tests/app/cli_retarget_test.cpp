@@ -101,6 +101,16 @@ TEST(CliRetarget, BadInputExitsTwoNamingTheCulpritAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Same inputs, same bytes: both methods, whatever the IK's thread count.
+TEST(CliRetarget, IsDeterministic) {
+  for (const char* method : {"kinematic", "gait"}) {
+    const std::string a = tmp(std::string("det_a_") + method + ".bvh"), b = tmp(std::string("det_b_") + method + ".bvh");
+    ASSERT_EQ(run(std::string("retarget builtin:human-jog --to dog --method ") + method + " -o " + a).status, 0);
+    ASSERT_EQ(run(std::string("retarget builtin:human-jog --to dog --method ") + method + " --threads 2 -o " + b).status, 0);
+    EXPECT_EQ(puppetry::motion::read_file(a), puppetry::motion::read_file(b)) << method;
+  }
+}
+
 // Procedural pairs carry their truth: the kinematic method lands near the dog the generator made.
 TEST(CliRetarget, KinematicNearsTheProceduralTruth) {
   const std::string dir = tmp("truth_pairs");
