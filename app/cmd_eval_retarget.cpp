@@ -143,7 +143,9 @@ Runner add_eval_retarget_command(CLI::App& app) {
     auto worker = [&]() {
       for (size_t i = next++; i < jobs.size(); i = next++) {
         const Job& job = jobs[i];
-        Json row = {{"direction", job.direction}, {"method", job.method}, {"clip", job.clip}, {"source", job.source_spec}};
+        // The truth's files by their place in the output, so two runs' eval.json differ only in their timings.
+        Json row = {{"direction", job.direction}, {"method", job.method}, {"clip", job.clip},
+                    {"source", job.real ? job.source_spec : fs::relative(job.source_spec, out).string()}};
         std::string slug = job.direction;
         for (char& ch : slug) ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
         const fs::path dir = out / slug / job.method;
