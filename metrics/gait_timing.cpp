@@ -42,19 +42,27 @@ std::vector<motion::Vec3> moving_average(const std::vector<motion::Vec3>& v, int
   return out;
 }
 
+namespace {
+
+// Half the averaging window in frames: `smooth_s`, but a quarter of the clip at most (a game
+// loop, a small creature's stride).
+int path_half_window(const motion::Motion& m, double smooth_s) {
+  return std::max(0, static_cast<int>(std::lround(std::min(smooth_s, m.duration_s() / 4) / m.frame_time_s / 2)));
+}
+
+}  // namespace
+
 std::vector<motion::Vec3> smoothed_path(const motion::Motion& m, double smooth_s) {
-  smooth_s = std::min(smooth_s, m.duration_s() / 4);  // a short clip (a game loop, a small creature's stride)
   std::vector<motion::Vec3> p(m.frame_count());
   for (int f = 0; f < m.frame_count(); ++f) p[f] = {m.root_position(f).x(), 0, m.root_position(f).z()};
-  const int half = std::max(0, static_cast<int>(std::lround(smooth_s / m.frame_time_s / 2)));
-  return moving_average(p, half);
+  return moving_average(p, path_half_window(m, smooth_s));
 }
 
 double path_speed_m_s(const motion::Motion& m, double smooth_s) {
   if (m.frame_count() < 2) return 0;
   const std::vector<motion::Vec3> p = smoothed_path(m, smooth_s);
   // The ends average over half a window only, which shortens the path there: measure between them.
-  const int n = static_cast<int>(p.size()), half = static_cast<int>(std::lround(smooth_s / m.frame_time_s / 2));
+  const int n = static_cast<int>(p.size()), half = path_half_window(m, smooth_s);
   const int first = n > 2 * half + 2 ? half : 0, last = n > 2 * half + 2 ? n - 1 - half : n - 1;
   double length = 0;
   for (int f = first + 1; f <= last; ++f) length += (p[f] - p[f - 1]).norm();

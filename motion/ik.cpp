@@ -133,7 +133,11 @@ class FrameSolver {
       if (slot_[k] >= 0) turn_.segment<3>(3 * slot_[k]) = rotation_vector(mul(conjugate(prior_[k]), current_[k]));
     }
     const std::vector<EndSite>& sites = motion_.skeleton.end_sites;
-    for (size_t e = 0; e < sites.size(); ++e) position_[joints_ + e] = position_[sites[e].parent] + rotate(global_[sites[e].parent], sites[e].offset);
+    for (int e : targets_.joints)
+      if (e >= joints_) {
+        const EndSite& site = sites[e - joints_];
+        position_[e] = position_[site.parent] + rotate(global_[site.parent], site.offset);
+      }
     double cost = 0;
     for (size_t i = 0; i < targets_.joints.size(); ++i) cost += w_p2_ * (position_[targets_.joints[i]] - target[i]).squaredNorm();
     return cost + w_r2_ * turn_.squaredNorm();

@@ -45,7 +45,7 @@ std::optional<double> facing_yaw_rad(const motion::Skeleton& skeleton, const mot
   return std::atan2(fx, fz);
 }
 
-motion::Motion on_standing_skeleton(const motion::Motion& m, const motion::Roles& roles, int* rest_frame) {
+motion::Motion on_standing_skeleton(const motion::Motion& m, const motion::Roles& roles) {
   int best = 0;
   if (!roles.feet().empty() && m.frame_count() > 1) {
     const motion::ContactLabels labels = motion::label_contacts(m, roles);
@@ -62,12 +62,7 @@ motion::Motion on_standing_skeleton(const motion::Motion& m, const motion::Roles
   motion::Motion out = motion::rotate_about_up(motion::rest_from_frame(motion::rotate_about_up(m, -yaw), best), yaw);
   motion::stand_at_origin(out.skeleton);
   out.sync_static_translations();
-  if (rest_frame) *rest_frame = best;
   return out;
-}
-
-motion::Skeleton standing_skeleton(const motion::Motion& m, const motion::Roles& roles, int* rest_frame) {
-  return on_standing_skeleton(m, roles, rest_frame).skeleton;
 }
 
 double hip_height_m(const motion::Skeleton& standing, const motion::Roles& roles) {
@@ -78,15 +73,19 @@ double hip_height_m(const motion::Skeleton& standing, const motion::Roles& roles
   return feet.empty() ? 0 : sum / feet.size();
 }
 
-Body body_of_clip(const motion::Motion& m, const motion::Roles& roles, const std::string& name) {
+Body body_of_standing(const motion::Skeleton& standing, const motion::Roles& roles, const std::string& name) {
   Body b;
   b.name = name;
-  b.skeleton = standing_skeleton(m, roles, &b.rest_frame);
+  b.skeleton = standing;
   b.roles = roles;
   b.leg_length_m = hip_height_m(b.skeleton, roles);
-  b.soles = roles.feet();
   if (!(b.leg_length_m > 0)) b.leg_length_m = motion::leg_length(b.skeleton, roles);
+  b.soles = roles.feet();
   return b;
+}
+
+Body body_of_clip(const motion::Motion& m, const motion::Roles& roles, const std::string& name) {
+  return body_of_standing(on_standing_skeleton(m, roles).skeleton, roles, name);
 }
 
 Body load_body(const std::string& spec, const std::string& roles_file) {

@@ -19,7 +19,6 @@ struct Body {
   motion::Roles roles;
   double leg_length_m = 0;     // the Froude scale: mean rest height of the legs' tops (hip_height_m), as creatures have it
   std::optional<models::Creature> creature;  // built-in and body-plan bodies: what the gait method drives
-  int rest_frame = -1;         // BVH bodies: the frame whose pose is the rest pose
   // Per foot (roles.feet() order), the point a foot stands on: a body plan's sole (a hexapod's
   // tibia tip, an end site), else the foot joint itself. FK numbering: joints, then end sites.
   std::vector<int> soles;
@@ -37,16 +36,17 @@ std::optional<double> facing_yaw_rad(const motion::Skeleton& skeleton, const mot
 // pose: the creatures' Froude scale, read the same way off any clip.
 double hip_height_m(const motion::Skeleton& standing, const motion::Roles& roles);
 
-// The skeleton of a canonical clip standing: its frame with the most feet down (the first such) as
-// the zero pose, turned to face +Z, standing at the origin on the floor.
-motion::Skeleton standing_skeleton(const motion::Motion& motion, const motion::Roles& roles, int* rest_frame = nullptr);
-
-// The same world motion on that standing skeleton.
-motion::Motion on_standing_skeleton(const motion::Motion& motion, const motion::Roles& roles, int* rest_frame = nullptr);
+// A canonical clip on its standing skeleton: its frame with the most feet down (the first such)
+// becomes the zero pose, turned to face +Z, standing at the origin on the floor; the world motion
+// is unchanged.
+motion::Motion on_standing_skeleton(const motion::Motion& motion, const motion::Roles& roles);
 
 // A body from a built-in creature name, a body plan (.toml) or a BVH file. `roles_file` overrides
 // the detected roles of a BVH body. Throws motion::Error naming the input.
 Body load_body(const std::string& spec, const std::string& roles_file = "");
+
+// The body of a skeleton that already stands (on_standing_skeleton's), with its roles.
+Body body_of_standing(const motion::Skeleton& standing, const motion::Roles& roles, const std::string& name);
 
 // The body of a canonical clip (its own skeleton, standing), with `roles` already detected.
 Body body_of_clip(const motion::Motion& motion, const motion::Roles& roles, const std::string& name);

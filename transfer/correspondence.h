@@ -14,7 +14,7 @@ struct EffectorPair {
   int target = -1;       // target joint (an end effector)
   int source = -1;       // source joint; -1: none (a stepped foot, or a limb held at rest)
   bool foot = false;     // the target effector is a foot
-  std::string reason;    // "side and rank", "role and side", "map", "stepped from LeftFoot", "none"
+  std::string reason;    // "side and rank from the back", "role and side", "map", "stepped", "none"
 };
 
 struct Correspondence {

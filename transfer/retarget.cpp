@@ -1,6 +1,7 @@
 #include "transfer/retarget.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "motion/error.h"
 #include "transfer/gait_transfer.h"
@@ -24,10 +25,10 @@ RetargetResult retarget(const motion::Motion& source, const Body& sb, const Body
   if (sb.roles.feet().empty()) throw motion::Error(sb.name + ": no feet found in the source; give --roles");
   if (tb.roles.feet().empty()) throw motion::Error(tb.name + ": the target has no feet");
   if (source.duration_s() < kMinSourceSeconds) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%d frames (%.2f s)", source.frame_count(), source.duration_s());
-    throw motion::Error(sb.name + ": the source is too short for a stride: " + buf + "; at least " +
-                        std::to_string(kMinSourceSeconds).substr(0, 3) + " s are needed");
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%d frames (%.2f s); at least %.1f s are needed", source.frame_count(), source.duration_s(),
+                  kMinSourceSeconds);
+    throw motion::Error(sb.name + ": the source is too short for a stride: " + buf);
   }
   if (!(sb.leg_length_m > 0)) throw motion::Error(sb.name + ": no feet found with a leg above them (leg length 0); give --roles");
   if (!(tb.leg_length_m > 0)) throw motion::Error(tb.name + ": the target's feet have no leg above them (leg length 0)");

@@ -18,7 +18,6 @@ motion::Motion add_root_motion(const motion::Motion& m, const motion::Roles& rol
   const double froude = std::pow(metrics::path_speed_m_s(m), 2) / (9.81 * leg_m);
   if (froude > 0.005) return m;
   const motion::Poses poses = motion::forward_kinematics(m);
-  std::vector<motion::Vec3> velocity(F, motion::Vec3::Zero());
   std::vector<double> ground(feet.size());
   double swing_range = 0;
   for (size_t k = 0; k < feet.size(); ++k) {
@@ -32,6 +31,8 @@ motion::Motion add_root_motion(const motion::Motion& m, const motion::Roles& rol
     ground[k] = motion::percentile(heights, 0.05);
     swing_range = std::max(swing_range, std::hypot(hi.x() - lo.x(), hi.z() - lo.z()));
   }
+  // Not stepping in place: the feet do not sweep under the body.
+  if (swing_range < 0.2 * leg_m) return m;
   // Each stance (a run of frames near the foot's floor) slides back by what the body should have
   // travelled: the body's velocity is their mean, by duration, held over the loop.
   motion::Vec3 pushed = motion::Vec3::Zero();
@@ -54,15 +55,9 @@ motion::Motion add_root_motion(const motion::Motion& m, const motion::Roles& rol
     }
   }
   if (stance_s <= 0) return m;
-  velocity.assign(F, pushed / stance_s);
-  // Not stepping in place: the feet do not sweep under the body.
-  if (swing_range < 0.2 * leg_m) return m;
+  const motion::Vec3 velocity = pushed / stance_s;
   motion::Motion out = m;
-  motion::Vec3 travelled = motion::Vec3::Zero();
-  for (int f = 1; f < F; ++f) {
-    travelled += velocity[f] * m.frame_time_s;
-    out.translation(f, 0) += travelled;
-  }
+  for (int f = 1; f < F; ++f) out.translation(f, 0) += velocity * (f * m.frame_time_s);
   if (added) *added = true;
   return out;
 }

@@ -22,7 +22,7 @@ TruthErrors truth_errors(const motion::Motion& output, const motion::Motion& tru
 // Turning of the target's root path against the source's (scaled by the length ratio).
 struct PathAgreement {
   double turn_error_deg = 0;      // |total heading change of the target − of the source|
-  double curvature_error = 0;     // |mean |κ| target − source| / max(source's, 0.05 1/m)... as a ratio of the source's
+  double curvature_error = 0;     // |mean |κ| of the target − of the source| / max(the source's, 0.05 1/m)
 };
 PathAgreement path_agreement(const motion::Motion& output, const motion::Roles& output_roles, const motion::Motion& source,
                              const motion::Roles& source_roles, double length_scale);
