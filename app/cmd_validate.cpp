@@ -60,7 +60,7 @@ Subject subject_of(const std::string& input, const std::string& given_creature, 
   if (s.roles.feet().empty()) throw motion::Error(input + ": no feet found; give --creature or a roles file");
   // The standing rest, facing +Z: foot places read front and back from it.
   m = transfer::on_standing_skeleton(m, s.roles);
-  const transfer::Body body = transfer::body_of_standing(m.skeleton, s.roles, fs::path(input).stem().string());
+  const transfer::Body body = transfer::body_of_standing(m, s.roles, fs::path(input).stem().string());
   if (as_source) m = transfer::add_root_motion(m, s.roles, body.leg_length_m);
   s.spec = models::body_spec(body.skeleton, s.roles);
   s.spec.name = body.name;

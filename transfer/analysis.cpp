@@ -43,13 +43,15 @@ std::vector<double> heading_yaw_rad(const motion::Motion& m, const motion::Roles
   return yaw;
 }
 
-const models::GaitSpec& gait_for_froude(models::BodyKind kind, double froude) {
+const models::GaitSpec& gait_for(models::BodyKind kind, double froude, bool walking) {
   const models::GaitSpec* best = nullptr;
   double nearest = std::numeric_limits<double>::infinity();
-  for (const models::GaitSpec& g : models::gaits_for(kind)) {
-    if (!g.stepping) continue;
-    const double d = std::abs(std::log(std::max(froude, 1e-3) / g.froude));
-    if (d < nearest) nearest = d, best = &g;
+  for (int pass = 0; pass < 2 && !best; ++pass) {
+    for (const models::GaitSpec& g : models::gaits_for(kind)) {
+      if (!g.stepping || (pass == 0 && walking != (g.gait_class == models::GaitClass::Walk))) continue;
+      const double d = std::abs(std::log(std::max(froude, 1e-3) / g.froude));
+      if (d < nearest) nearest = d, best = &g;
+    }
   }
   return *best;
 }

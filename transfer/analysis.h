@@ -21,8 +21,15 @@ using metrics::smoothed_path;
 std::vector<double> heading_yaw_rad(const motion::Motion& motion, const motion::Roles& roles, const motion::Poses& poses,
                                     double smooth_s = 0.5);
 
-// The stepping gait of `kind` whose default Froude number is nearest `froude` (on a log scale).
-const models::GaitSpec& gait_for_froude(models::BodyKind kind, double froude);
+// The stepping gait of `kind` for a source moving at `froude`: among the walks when the source
+// walks (its feet down over half the time), else among the others, the one whose default Froude
+// number is nearest (log scale); any stepping gait when the class has none. A brisk human walk at
+// Fr 0.5 is a dog's walk, not its trot: the gait table's defaults (0.15, 0.5) put the boundary at
+// 0.27, where humans and dogs both still walk.
+const models::GaitSpec& gait_for(models::BodyKind kind, double froude, bool walking);
+
+// A source walks when its feet are down more than half the time (duty factor ≥ 0.5: no flight).
+constexpr double kWalkingDutyFactor = 0.5;
 
 motion::Quat yaw_quat(double yaw_rad);
 

@@ -9,6 +9,7 @@
 #include "motion/error.h"
 #include "motion/fk.h"
 #include "motion/normalise.h"
+#include "motion/stats.h"
 
 namespace puppetry::transfer {
 
@@ -73,19 +74,35 @@ double hip_height_m(const motion::Skeleton& standing, const motion::Roles& roles
   return feet.empty() ? 0 : sum / feet.size();
 }
 
-Body body_of_standing(const motion::Skeleton& standing, const motion::Roles& roles, const std::string& name) {
+double clip_hip_height_m(const motion::Motion& m, const motion::Roles& roles) {
+  const std::vector<int> feet = roles.feet();
+  if (feet.empty() || m.frame_count() == 0) return hip_height_m(m.skeleton, roles);
+  std::vector<int> bases;
+  for (int foot : feet) bases.push_back(limb_base(m.skeleton, foot));
+  const motion::Poses poses = motion::forward_kinematics(m);
+  const double floor = motion::floor_height(poses);
+  std::vector<double> heights(m.frame_count());
+  for (int f = 0; f < m.frame_count(); ++f) {
+    double sum = 0;
+    for (int b : bases) sum += poses.position(f, b).y() - floor;
+    heights[f] = sum / bases.size();
+  }
+  return std::max(hip_height_m(m.skeleton, roles), motion::percentile(heights, 0.9));
+}
+
+Body body_of_standing(const motion::Motion& standing, const motion::Roles& roles, const std::string& name) {
   Body b;
   b.name = name;
-  b.skeleton = standing;
+  b.skeleton = standing.skeleton;
   b.roles = roles;
-  b.leg_length_m = hip_height_m(b.skeleton, roles);
+  b.leg_length_m = clip_hip_height_m(standing, roles);
   if (!(b.leg_length_m > 0)) b.leg_length_m = motion::leg_length(b.skeleton, roles);
   b.soles = roles.feet();
   return b;
 }
 
 Body body_of_clip(const motion::Motion& m, const motion::Roles& roles, const std::string& name) {
-  return body_of_standing(on_standing_skeleton(m, roles).skeleton, roles, name);
+  return body_of_standing(on_standing_skeleton(m, roles), roles, name);
 }
 
 Body load_body(const std::string& spec, const std::string& roles_file) {

@@ -17,7 +17,7 @@ struct Body {
   std::string name;            // the creature's name or the file's stem
   motion::Skeleton skeleton;   // meters, Y-up; zero pose standing, facing +Z, lowest point on y = 0
   motion::Roles roles;
-  double leg_length_m = 0;     // the Froude scale: mean rest height of the legs' tops (hip_height_m), as creatures have it
+  double leg_length_m = 0;     // the Froude scale: a creature's rest hip height (hip_height_m), a clip's clip_hip_height_m
   std::optional<models::Creature> creature;  // built-in and body-plan bodies: what the gait method drives
   // Per foot (roles.feet() order), the point a foot stands on: a body plan's sole (a hexapod's
   // tibia tip, an end site), else the foot joint itself. FK numbering: joints, then end sites.
@@ -33,8 +33,14 @@ std::optional<double> facing_yaw_rad(const motion::Skeleton& skeleton, const mot
                                      const motion::Vec3* positions);
 
 // Mean height over the floor of where each foot's limb leaves the trunk, in the standing rest
-// pose: the creatures' Froude scale, read the same way off any clip.
+// pose: the creatures' Froude scale.
 double hip_height_m(const motion::Skeleton& standing, const motion::Roles& roles);
+
+// The same read off a clip: the 90th percentile over its frames of that mean height above the
+// clip's floor, never below the standing pose's. The frame with the most feet down is a double
+// support (a walking human's hips 15 % low) or a dog sitting on all four paws; high in the clip
+// the hips stand.
+double clip_hip_height_m(const motion::Motion& standing, const motion::Roles& roles);
 
 // A canonical clip on its standing skeleton: its frame with the most feet down (the first such)
 // becomes the zero pose, turned to face +Z, standing at the origin on the floor; the world motion
@@ -45,8 +51,8 @@ motion::Motion on_standing_skeleton(const motion::Motion& motion, const motion::
 // the detected roles of a BVH body. Throws motion::Error naming the input.
 Body load_body(const std::string& spec, const std::string& roles_file = "");
 
-// The body of a skeleton that already stands (on_standing_skeleton's), with its roles.
-Body body_of_standing(const motion::Skeleton& standing, const motion::Roles& roles, const std::string& name);
+// The body of a clip that already stands on its standing skeleton (on_standing_skeleton's).
+Body body_of_standing(const motion::Motion& standing, const motion::Roles& roles, const std::string& name);
 
 // The body of a canonical clip (its own skeleton, standing), with `roles` already detected.
 Body body_of_clip(const motion::Motion& motion, const motion::Roles& roles, const std::string& name);

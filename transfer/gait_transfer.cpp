@@ -133,7 +133,7 @@ RetargetResult retarget_gait(const motion::Motion& source, const Body& sb, const
     models::GaitOptions g;
     const models::GaitSpec* spec = nullptr;
     if (sp.stepping) {
-      spec = &gait_for_froude(creature.plan.kind, sp.froude);
+      spec = &gait_for(creature.plan.kind, sp.froude, sp.duty_factor >= kWalkingDutyFactor);
       g.froude = std::clamp(o.froude_time ? sp.froude : sp.froude * s, 0.01, 10.0);
       if (sp.stride_hz > 0) g.stride_hz = std::clamp(sp.stride_hz / k, 0.1, 20.0);  // f·√L similarity when time is scaled
       if (sp.duty_factor > 0) g.duty_factor = std::clamp(sp.duty_factor, 0.2, 0.9);

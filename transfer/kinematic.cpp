@@ -21,17 +21,17 @@ namespace {
 constexpr double kG = 9.81;
 
 // Touchdown phases per target foot (cycles) of the gait the source's Froude number calls for.
-std::vector<double> target_touchdowns(const Body& tb, double froude, std::string* name) {
+std::vector<double> target_touchdowns(const Body& tb, double froude, bool walking, std::string* name) {
   const std::vector<int> feet = tb.roles.feet();
   if (tb.creature) {
-    const models::GaitSpec& g = gait_for_froude(tb.creature->plan.kind, froude);
+    const models::GaitSpec& g = gait_for(tb.creature->plan.kind, froude, walking);
     *name = g.name;
     if (g.touchdown.size() == feet.size()) return g.touchdown;
   }
   const std::vector<metrics::FootPlace> places =
       metrics::foot_places(motion::rest_motion(tb.skeleton, 1, 1.0 / 30), tb.roles, feet);
   const std::vector<metrics::GaitPattern> patterns = metrics::canonical_patterns(places);
-  const std::string wanted = froude < 0.35 ? "walk" : "trot";
+  const std::string wanted = walking ? "walk" : "trot";
   for (const metrics::GaitPattern& p : patterns) {
     if (p.name.rfind(wanted, 0) == 0) return *name = p.name, p.touchdown_cycles;
   }
@@ -112,8 +112,8 @@ motion::Motion turn_chains(const Paced& p, const Body& tb, const std::vector<int
 
 // Per target foot, the source foot whose steps it takes and how many strides later (0 for a
 // paired foot; a stepped foot the nearest paired one ahead of it in the target's gait pattern).
-void foot_drivers(const Body& tb, const Correspondence& c, double froude, std::vector<int>* driver, std::vector<double>* delay,
-                  std::string* pattern) {
+void foot_drivers(const Body& tb, const Correspondence& c, double froude, bool walking, std::vector<int>* driver,
+                  std::vector<double>* delay, std::string* pattern) {
   const std::vector<int> feet = tb.roles.feet();
   const int K = static_cast<int>(feet.size());
   driver->assign(K, -1), delay->assign(K, 0.0);
@@ -125,7 +125,7 @@ void foot_drivers(const Body& tb, const Correspondence& c, double froude, std::v
   if (std::none_of(paired.begin(), paired.end(), [](bool b) { return b; }))
     throw motion::Error("retarget: no target foot has a source foot to follow (give --map)");
   if (std::all_of(paired.begin(), paired.end(), [](bool b) { return b; })) return;
-  const std::vector<double> td = target_touchdowns(tb, froude, pattern);
+  const std::vector<double> td = target_touchdowns(tb, froude, walking, pattern);
   for (int i = 0; i < K; ++i) {
     if (paired[i]) continue;
     double best = 2;
@@ -156,10 +156,13 @@ FootGoals foot_goals(const Paced& p, const Body& sb, const Body& tb, const Corre
   goals.contact.assign(static_cast<size_t>(F) * K, 0);
   std::vector<int> drv;
   std::vector<double> delay;
-  foot_drivers(tb, c, sum->source_froude, &drv, &delay, &sum->pattern);
-  const double step_height_m =
-      tb.creature ? gait_for_froude(tb.creature->plan.kind, sum->source_froude).step_height * tb.leg_length_m : 0.1 * tb.leg_length_m;
   const motion::ContactLabels& labels = p.labels;
+  double duty = 0;
+  for (size_t l = 0; l < labels.feet.size(); ++l) duty += labels.duty_factor(static_cast<int>(l)) / labels.feet.size();
+  const bool walking = duty >= kWalkingDutyFactor;
+  foot_drivers(tb, c, sum->source_froude, walking, &drv, &delay, &sum->pattern);
+  const double step_height_m = tb.creature ? gait_for(tb.creature->plan.kind, sum->source_froude, walking).step_height * tb.leg_length_m
+                                           : 0.1 * tb.leg_length_m;
   double default_period_s = sum->time_scale;  // a second of source, for a clip that never steps
   for (size_t l = 0; l < labels.feet.size(); ++l) {
     const StrideClock clock = stride_clock(labels, static_cast<int>(l), p.dt, 1.0);

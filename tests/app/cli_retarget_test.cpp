@@ -7,7 +7,9 @@
 
 #include "../test_data.h"
 #include "cli.h"
+#include "motion/bvh.h"
 #include "motion/file_io.h"
+#include "motion/fk.h"
 
 namespace fs = std::filesystem;
 using puppetry::test::Result;
@@ -123,4 +125,23 @@ TEST(CliRetarget, KinematicNearsTheProceduralTruth) {
   const nlohmann::json report = read_json(tmp("truth_val") + "/report.json");
   EXPECT_EQ(report["metrics"]["foot_slip"]["verdict"], "pass");
   EXPECT_GE(metric(report, "contact_correlation"), 0.8);
+  // The pair's own dog is the truth: root-relative joint error over the frames both have, in % of
+  // the dog's rest height (eval-retarget's MPJPE; 2.4-4.3 % over its held-out pairs, 3.3 % here).
+  namespace motion = puppetry::motion;
+  const motion::Motion out = motion::read_bvh(tmp("truth_out.bvh"));
+  const motion::Motion truth = motion::read_bvh(dir + "/" + manifest["pairs"][0]["b"]["file"].get<std::string>());
+  ASSERT_EQ(out.joint_count(), truth.joint_count());
+  ASSERT_NEAR(out.fps(), truth.fps(), 1e-6);
+  const motion::Poses a = motion::forward_kinematics(out, motion::Space::RootRelative);
+  const motion::Poses b = motion::forward_kinematics(truth, motion::Space::RootRelative);
+  const int frames = std::min(out.frame_count(), truth.frame_count());
+  ASSERT_GT(frames, 100);
+  double sum = 0, top = 0;
+  for (int f = 0; f < frames; ++f)
+    for (int j = 0; j < out.joint_count(); ++j) sum += (a.position(f, j) - b.position(f, j)).norm();
+  for (const motion::Vec3& p : truth.skeleton.rest_positions()) top = std::max(top, p.y());
+  const double mpjpe_percent = 100 * sum / (frames * out.joint_count()) / top;
+  EXPECT_LT(mpjpe_percent, 5.0);
+  EXPECT_GT(mpjpe_percent, 0.5) << "the truth was copied, not retargeted";
+  std::printf("kinematic against the procedural truth: MPJPE %.2f %% of height\n", mpjpe_percent);
 }
