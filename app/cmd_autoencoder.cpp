@@ -185,10 +185,10 @@ std::string error_lines(const std::string& name, const retarget::ClipErrors& e) 
 struct TrainCommand {
   std::vector<std::string> data;
   std::string out, species, channels, curve, json_path;
-  std::vector<std::string> dropped;
+  std::vector<std::string> dropped, not_primal;
   FrameOptions frame;
   retarget::TrainOptions train;
-  int window = 64, kernel = retarget::NetworkConfig{}.kernel, threads = 0;
+  int window = 64, kernel = retarget::NetworkConfig{}.kernel, downsample = retarget::NetworkConfig{}.downsample_levels, threads = 0;
   double fps = 30;
   bool resume = false, no_mirror = false;
 };
@@ -220,9 +220,15 @@ int run_train(TrainCommand& o) {
   const motion::Motion reference = load_canonical(files[0], o.frame);
   retarget::ModelSpec spec = retarget::spec_for(reference, o.species.empty() ? fs::path(files[0]).parent_path().filename().string() : o.species);
   spec.dropped = o.dropped;
+  for (const std::string& name : o.not_primal) {
+    const auto it = std::find(spec.primal.begin(), spec.primal.end(), name);
+    if (it == spec.primal.end()) throw motion::Error("--not-primal " + name + ": not one of the primal joints found");
+    spec.primal.erase(it);
+  }
   spec.fps = o.fps;
   spec.window_frames = o.window;
   spec.network.kernel = o.kernel;
+  spec.network.downsample_levels = o.downsample;
   if (!o.channels.empty()) spec.network.channels = parse_channels(o.channels);
   torch::manual_seed(o.train.seed);
   retarget::AeModel model = retarget::make_model(spec);
@@ -316,6 +322,10 @@ Runner add_train_ae_command(CLI::App& app) {
   cmd->add_option("--fk-weight", o->train.fk_weight, "Weight of the FK joint-position term (0: off)")->capture_default_str();
   cmd->add_option("--channels", o->channels, "Channels per joint at each level, e.g. 8,16,32,64 (default min(8·2^level, 64))");
   cmd->add_option("--kernel", o->kernel, "Temporal kernel of the skeletal convolutions (odd)")->capture_default_str();
+  cmd->add_option("--downsample", o->downsample, "Levels that halve the frames (the latent's frame rate is fps / 2^this)")
+      ->capture_default_str()->check(CLI::Range(0, 4));
+  cmd->add_option("--not-primal", o->not_primal, "End effectors to pool away like any joint (a dog's tail, so its latent "
+                                                 "has the human's size for a shared latent space)");
   cmd->add_option("--drop", o->dropped, "Joints to leave out of the model, with their subtrees (fingers, toe tips)");
   cmd->add_option("--seed", o->train.seed, "Seed of the split, initialisation and augmentation")->capture_default_str();
   cmd->add_option("--threads", o->threads, "CPU threads (0: all cores)")->capture_default_str();

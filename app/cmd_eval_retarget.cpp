@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 struct EvalCommand {
-  std::string data, output;
+  std::string data, output, models, contacts = "source", root = "source";
   std::vector<std::string> methods = {"kinematic", "gait"};
   bool sim = false;
   int threads = 2;
@@ -42,6 +42,7 @@ struct EvalCommand {
 struct Job {
   std::string direction, method, clip, source_spec, target, truth_file;
   bool real = false;
+  std::string source_creature;  // a procedural source's built-in creature ("" for a file)
 };
 
 std::string data_dir(const std::string& given) {
@@ -86,6 +87,11 @@ Runner add_eval_retarget_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("eval-retarget", "Judge retargeting methods on held-out pairs and real clips: eval.json, index.html");
   cmd->add_option("--data", o->data, "The shared data folder (default: $PUPPETRY_DATA, else ../shared/data)");
   cmd->add_option("--methods", o->methods, "Methods to judge")->delimiter(',')->capture_default_str();
+  cmd->add_option("--root", o->root, "Neural methods: the root travels as the source's, scaled (source), or as decoded (network)")
+      ->check(CLI::IsMember({"source", "network"}))->capture_default_str();
+  cmd->add_option("--contacts", o->contacts, "Neural methods: feet locked on the source's stances or their own")
+      ->check(CLI::IsMember({"source", "own"}))->capture_default_str();
+  cmd->add_option("--models", o->models, "Neural methods: the models folder (default $PUPPETRY_MODELS, else ./models)");
   cmd->add_flag("--sim", o->sim, "Run the tracking rollouts in each validation (survival; minutes)");
   cmd->add_option("--threads", o->threads, "Jobs in parallel")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output folder")->required();
@@ -98,24 +104,37 @@ Runner add_eval_retarget_command(CLI::App& app) {
     const fs::path out(o->output), data(data_dir(o->data));
     fs::create_directories(out);
     const auto started = std::chrono::steady_clock::now();
-    // Held-out truth: seeds, Froude numbers and a duration no demo or training run uses.
-    models::PairOptions po;
-    po.creature_a = "human", po.creature_b = "dog";
-    po.gaits = {"walk", "trot"};
-    po.froudes = {0.22, 0.5};
-    po.phases = {0, 0.5};
-    po.seconds = 7;
-    po.fps = 60;
-    po.seed = 9001;
-    po.out_dir = (out / "truth").string();
-    const models::PairSet pairs = models::write_pairs(po);
+    // Held-out truth: seeds, Froude numbers and a duration no demo or training run uses. Human
+    // and dog both ways; each onto the hexapod (no hexapod drives anything: it is no one's source).
+    struct TruthSet {
+      std::string a, b;
+      bool both_ways;
+    };
+    std::vector<std::pair<TruthSet, models::PairSet>> truths;
+    for (const TruthSet& t : {TruthSet{"human", "dog", true}, TruthSet{"human", "hexapod", false}, TruthSet{"dog", "hexapod", false}}) {
+      models::PairOptions po;
+      po.creature_a = t.a, po.creature_b = t.b;
+      po.gaits = {"walk", "trot"};
+      po.froudes = {0.22, 0.5};
+      po.phases = {0, 0.5};
+      po.seconds = 7;
+      po.fps = 60;
+      po.seed = 9001;
+      po.out_dir = (out / (t.b == "dog" ? "truth" : "truth-" + t.a + "-" + t.b)).string();
+      truths.emplace_back(t, models::write_pairs(po));
+    }
     std::vector<Job> jobs;
+    size_t pair_count = 0;
+    for (const auto& [t, set] : truths) pair_count += set.pairs.size();
     for (const std::string& method : o->methods) {
-      for (const models::Pair& p : pairs.pairs) {
-        const fs::path dir = fs::path(po.out_dir);
-        const std::string name = p.gait_class + "-Fr" + std::to_string(p.froude).substr(0, 4) + "-ph" + std::to_string(p.phase).substr(0, 3);
-        jobs.push_back({"pairs human -> dog", method, name, (dir / p.a.file).string(), "dog", (dir / p.b.file).string(), false});
-        jobs.push_back({"pairs dog -> human", method, name, (dir / p.b.file).string(), "human", (dir / p.a.file).string(), false});
+      for (const auto& [t, set] : truths) {
+        const fs::path dir = fs::path(set.manifest_path).parent_path();
+        for (const models::Pair& p : set.pairs) {
+          const std::string name = p.gait_class + "-Fr" + std::to_string(p.froude).substr(0, 4) + "-ph" + std::to_string(p.phase).substr(0, 3);
+          jobs.push_back({"pairs " + t.a + " -> " + t.b, method, name, (dir / p.a.file).string(), t.b, (dir / p.b.file).string(), false, t.a});
+          if (t.both_ways)
+            jobs.push_back({"pairs " + t.b + " -> " + t.a, method, name, (dir / p.b.file).string(), t.a, (dir / p.a.file).string(), false, t.b});
+        }
       }
       for (const std::string& f : bvh_files(data / "cmu-cgspeed-mb")) {
         jobs.push_back({"human -> dog", method, fs::path(f).stem().string(), f, "dog", "", true});
@@ -126,7 +145,7 @@ Runner add_eval_retarget_command(CLI::App& app) {
       for (const std::string& f : bvh_files(data / "mann-dog" / "bvh"))
         jobs.push_back({"dog -> human", method, fs::path(f).stem().string(), f, "human", "", true});
     }
-    std::fprintf(stderr, "eval-retarget: %zu pairs, %zu jobs; realism sets from %s\n", pairs.pairs.size(), jobs.size(), data.c_str());
+    std::fprintf(stderr, "eval-retarget: %zu pairs, %zu jobs; realism sets from %s\n", pair_count, jobs.size(), data.c_str());
     fs::create_directories(out / "sources");
     for (const Job& job : jobs) {
       const fs::path strip = out / "sources" / (job.clip + ".svg");
@@ -152,13 +171,16 @@ Runner add_eval_retarget_command(CLI::App& app) {
         fs::create_directories(dir);
         const std::string bvh = (dir / (job.clip + ".bvh")).string();
         try {
-          const std::string creature = job.real ? "" : (job.target == "dog" ? "human" : "dog");
+          const std::string creature = job.real ? "" : job.source_creature;
           const motion::Motion raw = job.real ? motion::normalise(motion::read_bvh(job.source_spec)) : motion::read_bvh(job.source_spec);
           const transfer::Source source = transfer::prepare_source(raw, job.source_spec, "", creature);
           const transfer::Body target = transfer::load_body(job.target);
           const transfer::Correspondence c = transfer::correspond(source.body, target);
           transfer::RetargetOptions ro;
           ro.method = job.method;
+          ro.models = models_dir(o->models);
+          ro.contacts = o->contacts;
+          ro.neural_root = o->root;
           const auto t0 = std::chrono::steady_clock::now();
           const transfer::RetargetResult r = transfer::retarget(source.motion, source.body, target, c, ro);
           const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -199,12 +221,19 @@ Runner add_eval_retarget_command(CLI::App& app) {
               row["realism"] = re.windows > 0 ? Json{{"ratio", re.ratio}, {"frechet", re.frechet}, {"windows", re.windows}}
                                               : Json{{"ratio", nullptr}, {"frechet", nullptr}, {"windows", 0}};
             }
-            if (job.method == "kinematic") try {
-              // The round trip onto the source's own body.
+            if (job.method != "gait") try {
+              // The round trip onto the source's own body. The neural methods come back to their
+              // species' skeleton: the original is then the source on it (the kinematic method's).
+              const bool neural = std::count(transfer::neural_method_names().begin(), transfer::neural_method_names().end(), job.method) > 0;
+              const transfer::Body home = neural ? transfer::load_body(job.direction.substr(0, job.direction.find(' '))) : source.body;
               const transfer::Source back_src = transfer::prepare_source(r.motion, "out", "", job.target);
-              const transfer::Correspondence cb = transfer::correspond(back_src.body, source.body);
-              const transfer::RetargetResult back = transfer::retarget(back_src.motion, back_src.body, source.body, cb, ro);
-              motion::Motion original = transfer::on_standing_skeleton(source.motion, source.body.roles);
+              const transfer::Correspondence cb = transfer::correspond(back_src.body, home);
+              const transfer::RetargetResult back = transfer::retarget(back_src.motion, back_src.body, home, cb, ro);
+              transfer::RetargetOptions onto = ro;
+              onto.method = "kinematic", onto.fps = back.motion.fps();
+              const motion::Motion original =
+                  neural ? transfer::retarget_kinematic(source.motion, source.body, home, transfer::correspond(source.body, home), onto).motion
+                         : transfer::on_standing_skeleton(source.motion, source.body.roles);
               row["cycle_mpjpe_percent"] = transfer::cycle_mpjpe_percent(original, back.motion);
             } catch (const motion::Error& e) {
               row["cycle_error"] = e.what();

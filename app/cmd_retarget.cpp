@@ -1,5 +1,6 @@
 // puppetry retarget: a clip of one creature onto another (kinematic or gait method), written as
 // BVH in the target's skeleton, optionally validated against its source.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -16,6 +17,8 @@
 
 namespace puppetry::app {
 
+std::function<int(const StreamRequest&)> g_stream_runner;
+
 namespace {
 
 struct RetargetCommand {
@@ -23,7 +26,7 @@ struct RetargetCommand {
   std::string time = "froude";
   FrameOptions frame;
   transfer::RetargetOptions options;
-  bool no_sim = false;
+  bool no_sim = false, stream = false;
 };
 
 nlohmann::json summary_json(const transfer::RetargetSummary& s, const std::string& source, const std::string& target) {
@@ -45,8 +48,16 @@ Runner add_retarget_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("retarget", "Retarget a clip onto another creature: kinematic or gait method");
   cmd->add_option("input", o->input, "Source clip: BVH (any rig) or " + builtin_help())->required();
   cmd->add_option("--to", o->target, "Target: human, dog, hexapod, a body plan (.toml) or a BVH file of the species")->required();
-  cmd->add_option("--method", o->options.method, "kinematic (chains, foot goals, locking, IK) or gait (measured gait "
-                                                 "transfer through the target's gait generator)")->capture_default_str();
+  cmd->add_option("--method", o->options.method, "kinematic (chains, foot goals, locking, IK), gait (measured gait "
+                                                 "transfer through the target's gait generator), or a neural method: lst (latent "
+                                                 "space transfer), fnn (the thesis's network) or an LST ablation")->capture_default_str();
+  cmd->add_option("--root", o->options.neural_root, "Neural methods: the root travels as the source's, scaled (source), or as decoded (network)")
+      ->check(CLI::IsMember({"source", "network"}))->capture_default_str();
+  cmd->add_option("--contacts", o->options.contacts, "Neural methods: lock the feet on the source's stances (source) or the "
+                                                     "network's own (own)")->capture_default_str();
+  cmd->add_flag("--stream", o->stream, "Neural methods: read the source as a BVH stream (INPUT '-' for stdin), write target "
+                                       "frames as they come (-o - for stdout); the source on its species' built-in skeleton");
+  cmd->add_option("--models", o->options.models, "Neural methods: the models folder (default $PUPPETRY_MODELS, else ./models)");
   cmd->add_option("--map", o->map, "TOML with a [pairs] table SOURCE_JOINT = \"TARGET_JOINT\" overriding the pairing");
   cmd->add_option("--roles", o->roles, "Roles file (TOML) for the source");
   cmd->add_option("--target-roles", o->target_roles, "Roles file (TOML) for a BVH target");
@@ -64,6 +75,15 @@ Runner add_retarget_command(CLI::App& app) {
   o->frame.add_to(*cmd);
   return [o]() {
     o->options.froude_time = o->time == "froude";
+    o->options.models = models_dir(o->options.models);
+    if (o->stream) {
+      if (!g_stream_runner) throw motion::Error("--stream: this build has no neural methods (libtorch)");
+      const std::vector<std::string>& neural = transfer::neural_method_names();
+      if (std::find(neural.begin(), neural.end(), o->options.method) == neural.end())
+        throw motion::Error("--stream: takes a neural method (--method lst), not " + o->options.method);
+      o->options.validate();
+      return g_stream_runner({o->input, o->target, o->output, o->options});
+    }
     o->options.validate();
     const transfer::Source source =
         transfer::prepare_source(load_canonical(o->input, o->frame), o->input, o->roles, builtin_creature(o->input));

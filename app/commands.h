@@ -10,6 +10,7 @@
 #include "motion/motion.h"
 #include "motion/normalise.h"
 #include "motion/roles.h"
+#include "transfer/retarget.h"
 
 namespace puppetry::metrics {
 struct ClipAnalysis;
@@ -43,8 +44,22 @@ std::string eval_html(const nlohmann::json& eval);
 Runner add_train_ae_command(CLI::App& app);
 Runner add_reconstruct_command(CLI::App& app);
 Runner add_eval_ae_command(CLI::App& app);
+Runner add_train_transfer_command(CLI::App& app);
+// retarget --stream: source frames from a BVH stream ("-" for stdin) through a neural method.
+struct StreamRequest {
+  std::string input, target, output;
+  transfer::RetargetOptions options;
+};
+int run_stream(const StreamRequest& request);
+// Set by puppetry-ae, which links the networks; empty in puppetry (it hands --stream over).
+extern std::function<int(const StreamRequest&)> g_stream_runner;
+// Adds the neural methods (lst, fnn and the ablations) to transfer::retarget; puppetry-ae only.
+void register_neural_methods();
 void add_autoencoder_forwarders(CLI::App& app);
 bool is_autoencoder_command(const std::string& name);
+// Whether a command line needs puppetry-ae: an autoencoder command, or retarget and eval-retarget
+// with a neural method.
+bool needs_autoencoder_binary(int argc, char** argv);
 // Replaces this process by puppetry-ae with the same arguments; returns only on failure (status 1).
 int run_autoencoder_binary(int argc, char** argv);
 
@@ -57,6 +72,9 @@ motion::Motion load_input(const std::string& spec);
 std::string builtin_help();
 // The creature of a built-in input ("dog" for "builtin:dog-trot"); "" for a file.
 std::string builtin_creature(const std::string& spec);
+
+// The models folder of the neural methods: `given`, else $PUPPETRY_MODELS, else "models".
+std::string models_dir(const std::string& given);
 
 // --unit and --up, shared by the commands that normalise.
 struct FrameOptions {

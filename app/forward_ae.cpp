@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "transfer/retarget.h"
 
 namespace puppetry::app {
 
@@ -14,6 +15,7 @@ const char* const kAutoencoderCommands[][2] = {
     {"train-ae", "Train a species' skeleton-aware autoencoder on its BVH clips"},
     {"reconstruct", "Encode and decode a clip with a species' autoencoder"},
     {"eval-ae", "Reconstruction errors of a species' autoencoder on clips"},
+    {"train-transfer", "Train a latent transfer model between two species' autoencoders"},
 };
 }  // namespace
 
@@ -24,6 +26,33 @@ void add_autoencoder_forwarders(CLI::App& app) {
 bool is_autoencoder_command(const std::string& name) {
   for (const auto& c : kAutoencoderCommands)
     if (name == c[0]) return true;
+  return false;
+}
+
+bool needs_autoencoder_binary(int argc, char** argv) {
+  if (argc < 2) return false;
+  if (is_autoencoder_command(argv[1])) return true;
+  const std::string command = argv[1];
+  if (command != "retarget" && command != "eval-retarget") return false;
+  auto neural = [](const std::string& list) {
+    for (const std::string& name : transfer::neural_method_names()) {
+      size_t at = 0;
+      while ((at = list.find(name, at)) != std::string::npos) {
+        const size_t end = at + name.size();
+        if ((at == 0 || list[at - 1] == ',') && (end == list.size() || list[end] == ',')) return true;
+        at = end;
+      }
+    }
+    return false;
+  };
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--stream") return true;
+    for (const std::string flag : {"--method", "--methods"}) {
+      if (a == flag && i + 1 < argc && neural(argv[i + 1])) return true;
+      if (a.rfind(flag + "=", 0) == 0 && neural(a.substr(flag.size() + 1))) return true;
+    }
+  }
   return false;
 }
 

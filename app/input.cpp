@@ -1,3 +1,4 @@
+#include <cstdlib>
 #include "motion/bvh.h"
 #include "motion/error.h"
 #include "motion/normalise.h"
@@ -55,6 +56,12 @@ motion::NormaliseOptions FrameOptions::normalise_options() const {
   if (!unit.empty()) o.unit = motion::parse_unit(unit);
   if (!up.empty()) o.up = motion::UpAxis::parse(up);
   return o;
+}
+
+std::string models_dir(const std::string& given) {
+  if (!given.empty()) return given;
+  const char* env = std::getenv("PUPPETRY_MODELS");
+  return env && *env ? env : "models";
 }
 
 }  // namespace puppetry::app

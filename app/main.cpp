@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
       {"retarget", add_retarget_command(app)},        {"eval-retarget", add_eval_retarget_command(app)},
   };
   add_autoencoder_forwarders(app);
-  // The autoencoder commands live in puppetry-ae beside this binary (libtorch loads slowly).
-  if (argc > 1 && is_autoencoder_command(argv[1])) return run_autoencoder_binary(argc, argv);
+  // The autoencoder commands and the neural methods live in puppetry-ae beside this binary (libtorch loads slowly).
+  if (needs_autoencoder_binary(argc, argv)) return run_autoencoder_binary(argc, argv);
   return run_cli(app, argc, argv, runners);
 }

@@ -18,4 +18,8 @@ if(TARGET puppetry_retarget)
   target_link_libraries(bench_retarget PRIVATE puppetry::retarget benchmark::benchmark)
   target_compile_options(bench_retarget PRIVATE -Wno-pedantic -Wno-unused-parameter)  # libtorch's headers
   target_compile_definitions(bench_retarget PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_executable(bench_neural bench_neural.cpp)
+  target_link_libraries(bench_neural PRIVATE puppetry::retarget benchmark::benchmark)
+  target_compile_options(bench_neural PRIVATE -Wno-pedantic -Wno-unused-parameter)
+  target_compile_definitions(bench_neural PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -18,16 +18,7 @@ using namespace puppetry;
 
 namespace {
 
-using puppetry::bench::data_file;
-
-transfer::Source source_of(const std::string& rel, const std::string& fallback_creature) {
-  const std::string path = data_file(rel);
-  if (!path.empty()) return transfer::prepare_source(motion::normalise(motion::read_bvh(path)), path);
-  models::GaitOptions o;
-  o.seconds = 20;
-  return transfer::prepare_source(models::generate_gait(models::load_creature(fallback_creature), o).motion, "builtin",
-                                  "", fallback_creature);
-}
+using puppetry::bench::source_of;
 
 void retarget(benchmark::State& state, const std::string& rel, const std::string& from, const std::string& to,
               const std::string& method) {

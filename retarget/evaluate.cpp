@@ -30,9 +30,12 @@ motion::Motion prepare_clip(const AeModel& model, const motion::Motion& canonica
   return m;
 }
 
-torch::Tensor reconstruct_features(const AeModel& model, const torch::Tensor& features, const torch::Tensor& offsets) {
+torch::Tensor overlap_add(const torch::Tensor& features, int64_t window, int64_t multiple, const WindowFunction& apply) {
   torch::InferenceMode inference;
-  const int64_t frames = features.size(1), window = model.spec.window_frames, hop = std::max<int64_t>(1, window / 4);
+  const int64_t frames = features.size(1);
+  // A clip shorter than a window is seen whole, in the fewest frames the network takes.
+  window = std::min(window, std::max<int64_t>(multiple, (frames + multiple - 1) / multiple * multiple));
+  const int64_t hop = std::max<int64_t>(1, window / 4);
   const torch::Tensor x = hold_last_frame(features, window);
   const int64_t padded = x.size(1);
   std::vector<int64_t> starts;
@@ -40,17 +43,23 @@ torch::Tensor reconstruct_features(const AeModel& model, const torch::Tensor& fe
   starts.push_back(padded - window);
   std::vector<torch::Tensor> windows;
   for (int64_t s : starts) windows.push_back(x.narrow(1, s, window));
-  const torch::Tensor batch = model.net->normalise(torch::stack(windows));
-  const torch::Tensor bones = model.net->normalise_offsets(offsets.unsqueeze(0)).expand({batch.size(0), -1});
-  const torch::Tensor y = model.net->denormalise(model.net->forward(batch, bones));
+  const torch::Tensor y = apply(torch::stack(windows), starts);
   // Overlap-add with a Hann window: a frame counts most from the windows it sits in the middle of.
   const torch::Tensor weight = torch::sin(M_PI * (torch::arange(window, torch::kFloat) + 0.5) / window).pow(2);
-  torch::Tensor sum = torch::zeros({x.size(0), padded}), total = torch::zeros({padded});
+  torch::Tensor sum = torch::zeros({y.size(1), padded}), total = torch::zeros({padded});
   for (size_t i = 0; i < starts.size(); ++i) {
     sum.narrow(1, starts[i], window).add_(y[static_cast<int64_t>(i)] * weight);
     total.narrow(0, starts[i], window).add_(weight);
   }
   return (sum / total).narrow(1, 0, frames);
+}
+
+torch::Tensor reconstruct_features(const AeModel& model, const torch::Tensor& features, const torch::Tensor& offsets) {
+  return overlap_add(features, model.spec.window_frames, model.spec.window_frames, [&](const torch::Tensor& windows, const std::vector<int64_t>&) {
+    const torch::Tensor batch = model.net->normalise(windows);
+    const torch::Tensor bones = model.net->normalise_offsets(offsets.unsqueeze(0)).expand({batch.size(0), -1});
+    return model.net->denormalise(model.net->forward(batch, bones));
+  });
 }
 
 ReconstructOptions network_alone() {

@@ -1,5 +1,6 @@
 // Using a trained autoencoder on whole clips: prepare, reconstruct, and measure the error.
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "motion/fk.h"
@@ -34,7 +35,14 @@ struct ReconstructOptions {
   double position_weight_per_height = 5;
   motion::IkOptions ik;
 };
-ReconstructOptions network_alone();  // pin_inputs off
+ReconstructOptions network_alone();
+
+// The windowing reconstruct_features uses, for any network over windows: `apply` takes raw
+// windows [N, C, W] (their first frames in `starts`) and returns raw [N, C', W]; the result is
+// [C', F], overlap-added with a Hann window. A clip shorter than a window is one window, its
+// length rounded up to `multiple` frames by repeating its last frame.
+using WindowFunction = std::function<torch::Tensor(const torch::Tensor& windows, const std::vector<int64_t>& starts)>;
+torch::Tensor overlap_add(const torch::Tensor& features, int64_t window, int64_t multiple, const WindowFunction& apply);  // pin_inputs off
 
 // The prepared clip encoded and decoded, on the clip's own skeleton.
 motion::Motion reconstruct(const AeModel& model, const motion::Motion& prepared, const ReconstructOptions& options = {});

@@ -197,4 +197,23 @@ torch::Tensor hold_last_frame(const torch::Tensor& features, int64_t frames) {
   return torch::cat({features, features.narrow(1, have - 1, 1).expand({features.size(0), frames - have})}, 1);
 }
 
+torch::Tensor fk_positions(const torch::Tensor& dq, const torch::Tensor& bones, const std::vector<int>& parents) {
+  const torch::Tensor q = dq.narrow(2, 0, 4);
+  const torch::Tensor unit = q / q.norm(2, 2, true).clamp_min(1e-6);
+  std::vector<torch::Tensor> p(parents.size());
+  p[0] = torch::zeros({dq.size(0), 3, dq.size(3)}, dq.options());
+  for (size_t j = 1; j < parents.size(); ++j) {
+    const torch::Tensor r = unit.select(1, parents[j]);  // [B, 4, T]
+    const torch::Tensor w = r.select(1, 0), x = r.select(1, 1), y = r.select(1, 2), z = r.select(1, 3);
+    const torch::Tensor v = bones.select(1, static_cast<int64_t>(j)).unsqueeze(-1);  // [B, 3, 1]
+    const torch::Tensor vx = v.select(1, 0), vy = v.select(1, 1), vz = v.select(1, 2);
+    // v' = v + w t + u × t with t = 2 u × v (u the vector part).
+    const torch::Tensor tx = 2 * (y * vz - z * vy), ty = 2 * (z * vx - x * vz), tz = 2 * (x * vy - y * vx);
+    p[j] = p[parents[j]] + torch::stack({vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz),
+                                         vz + w * tz + (x * ty - y * tx)},
+                                        1);
+  }
+  return torch::stack(p, 1);
+}
+
 }  // namespace puppetry::retarget

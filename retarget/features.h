@@ -74,4 +74,9 @@ void feature_stats(const torch::Tensor& frames, torch::Tensor& mean, torch::Tens
 // window, in training and in reconstruction alike).
 torch::Tensor hold_last_frame(const torch::Tensor& features, int64_t frames);
 
+// Root-space joint positions [B, joints, 3, T] by forward kinematics from the rotations of dual
+// quaternions [B, joints, 8, T] (normalised here) and the bones [B, joints, 3]: what a decoded
+// clip's joints will be, since decoding keeps the rotations and the skeleton's bone lengths.
+torch::Tensor fk_positions(const torch::Tensor& dq, const torch::Tensor& bones, const std::vector<int>& parents);
+
 }  // namespace puppetry::retarget

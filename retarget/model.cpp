@@ -1,13 +1,12 @@
 #include "retarget/model.h"
 
 #include <algorithm>
-#include <array>
-#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "motion/bvh.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "retarget/tensor_file.h"
 
 namespace puppetry::retarget {
 
@@ -15,37 +14,8 @@ namespace {
 
 using nlohmann::json;
 
-constexpr char kMagic[] = "PUPPETRY-AE\n";  // 12 bytes, then u32 version, u64 + header, u64 + payload, u32 CRC
-constexpr size_t kMagicBytes = 12;
-
-uint32_t crc32(const char* data, size_t size) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) c = table[(c ^ static_cast<unsigned char>(data[i])) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
-
-template <typename T>
-void put(std::string& out, T value) {
-  out.append(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-
-template <typename T>
-T get(const std::string& in, size_t& at, const std::string& path) {
-  if (at + sizeof(T) > in.size()) throw motion::Error(path + ": truncated model file");
-  T value;
-  std::memcpy(&value, in.data() + at, sizeof(T));
-  at += sizeof(T);
-  return value;
-}
+constexpr char kMagic[] = "PUPPETRY-AE\n";
+constexpr char kKind[] = "autoencoder model";
 
 json spec_json(const ModelSpec& s) {
   json j;
@@ -144,95 +114,34 @@ AeModel make_model(const ModelSpec& spec) {
 }
 
 void save_model(const std::string& path, const AeModel& model, const CheckpointState* checkpoint) {
-  std::vector<std::pair<std::string, torch::Tensor>> tensors;
-  for (const auto& p : model.net->named_parameters()) tensors.emplace_back(p.key(), p.value());
-  for (const auto& b : model.net->named_buffers()) tensors.emplace_back(b.key(), b.value());
+  TensorFile file;
+  for (const auto& p : model.net->named_parameters()) file.tensors.emplace_back(p.key(), p.value());
+  for (const auto& b : model.net->named_buffers()) file.tensors.emplace_back(b.key(), b.value());
   if (checkpoint)
-    for (const auto& [name, t] : checkpoint->tensors) tensors.emplace_back("checkpoint/" + name, t);
+    for (const auto& [name, t] : checkpoint->tensors) file.tensors.emplace_back("checkpoint/" + name, t);
   json header;
   header["spec"] = spec_json(model.spec);
   header["training"] = record_json(model.record);
   if (checkpoint) header["checkpoint"] = json::parse(checkpoint->json);
-  std::string payload;
-  json list = json::array();
-  for (const auto& [name, t] : tensors) {
-    const torch::Tensor c = t.detach().to(torch::kCPU).contiguous();
-    const bool integer = c.scalar_type() == torch::kLong;
-    const torch::Tensor data = integer ? c : c.to(torch::kFloat);
-    list.push_back({{"name", name}, {"shape", c.sizes().vec()}, {"dtype", integer ? "i64" : "f32"}, {"offset", payload.size()}});
-    payload.append(static_cast<const char*>(data.data_ptr()), data.numel() * data.element_size());
-  }
-  header["tensors"] = list;
-  const std::string head = header.dump();
-  std::string out(kMagic, kMagicBytes);
-  put<uint32_t>(out, kModelFileVersion);
-  put<uint64_t>(out, head.size());
-  out += head;
-  put<uint64_t>(out, payload.size());
-  out += payload;
-  put<uint32_t>(out, crc32(out.data(), out.size()));
-  motion::write_file_atomic(path, out);
+  file.header_json = header.dump();
+  write_tensor_file(path, kMagic, kModelFileVersion, file);
 }
 
 AeModel load_model(const std::string& path, CheckpointState* checkpoint) {
-  const std::string in = motion::read_file(path);
-  if (in.size() < kMagicBytes || in.compare(0, kMagicBytes, kMagic) != 0)
-    throw motion::Error(path + ": not a Puppetry autoencoder model (no PUPPETRY-AE header)");
-  size_t at = kMagicBytes;
-  const uint32_t version = get<uint32_t>(in, at, path);
-  if (version != kModelFileVersion)
-    throw motion::Error(path + ": model file version " + std::to_string(version) + "; this build reads version " +
-                        std::to_string(kModelFileVersion));
-  if (in.size() < at + 4) throw motion::Error(path + ": truncated model file");
-  uint32_t stored = 0;
-  std::memcpy(&stored, in.data() + in.size() - 4, 4);
-  if (crc32(in.data(), in.size() - 4) != stored)
-    throw motion::Error(path + ": corrupted or truncated model file (checksum mismatch)");
-  const uint64_t head_size = get<uint64_t>(in, at, path);
-  if (head_size > in.size() - at) throw motion::Error(path + ": truncated model file");
-  const std::string head = in.substr(at, head_size);
-  at += head_size;
-  const uint64_t payload_size = get<uint64_t>(in, at, path);
-  if (payload_size != in.size() - at - 4) throw motion::Error(path + ": payload size does not match the file");
-  const char* payload = in.data() + at;
-
+  const TensorFile file = read_tensor_file(path, kMagic, kModelFileVersion, kKind);
   AeModel m;
   try {
-    const json header = json::parse(head);
+    const json header = json::parse(file.header_json);
     m = make_model(spec_from_json(header.at("spec"), path));
     m.record = record_from_json(header.at("training"));
     if (checkpoint && header.contains("checkpoint")) checkpoint->json = header.at("checkpoint").dump();
-    std::map<std::string, torch::Tensor> own;
-    for (const auto& p : m.net->named_parameters()) own[p.key()] = p.value();
-    for (const auto& b : m.net->named_buffers()) own[b.key()] = b.value();
-    size_t loaded = 0;
-    torch::NoGradGuard no_grad;
-    for (const json& t : header.at("tensors")) {
-      const std::string name = t.at("name").get<std::string>();
-      const std::vector<int64_t> shape = t.at("shape").get<std::vector<int64_t>>();
-      const bool integer = t.at("dtype").get<std::string>() == "i64";
-      const uint64_t offset = t.at("offset").get<uint64_t>();
-      int64_t count = 1;
-      for (int64_t d : shape) count *= d;
-      const uint64_t bytes = static_cast<uint64_t>(count) * (integer ? 8 : 4);
-      if (offset + bytes > payload_size) throw motion::Error(path + ": tensor '" + name + "' runs past the payload");
-      torch::Tensor data = torch::empty(shape, integer ? torch::kLong : torch::kFloat);
-      std::memcpy(data.data_ptr(), payload + offset, bytes);
-      if (name.rfind("checkpoint/", 0) == 0) {
-        if (checkpoint) checkpoint->tensors[name.substr(11)] = data;
-        continue;
-      }
-      const auto it = own.find(name);
-      if (it == own.end()) throw motion::Error(path + ": tensor '" + name + "' is not part of the network");
-      if (it->second.sizes().vec() != shape)
-        throw motion::Error(path + ": tensor '" + name + "' has the wrong shape for the network it describes");
-      it->second.copy_(data);
-      ++loaded;
-    }
-    if (loaded != own.size()) throw motion::Error(path + ": the file lacks some of the network's tensors");
   } catch (const json::exception& e) {
-    throw motion::Error(path + ": bad model header: " + e.what());
+    throw motion::Error(path + ": bad " + std::string(kKind) + " header: " + e.what());
   }
+  std::map<std::string, torch::Tensor> own;
+  for (const auto& p : m.net->named_parameters()) own[p.key()] = p.value();
+  for (const auto& b : m.net->named_buffers()) own[b.key()] = b.value();
+  load_tensors(own, file, path, checkpoint ? &checkpoint->tensors : nullptr);
   return m;
 }
 

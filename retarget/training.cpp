@@ -12,6 +12,7 @@
 #include "motion/normalise.h"
 #include "retarget/adamw.h"
 #include "retarget/features.h"
+#include "retarget/schedule.h"
 
 namespace puppetry::retarget {
 
@@ -66,14 +67,6 @@ Split split_files(const std::vector<std::string>& names, const TrainOptions& o) 
   return s;
 }
 
-// A generator for one (epoch, batch) of training, so a resumed run draws exactly what the
-// uninterrupted one would have.
-std::mt19937_64 rng_for(unsigned long long seed, int epoch, int batch) {
-  std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32), static_cast<uint32_t>(epoch),
-                    static_cast<uint32_t>(batch + 1)};
-  return std::mt19937_64(seq);
-}
-
 struct ClipData {
   torch::Tensor features, mirrored;  // [C, F]; mirrored undefined when the creature has no sides
   torch::Tensor offsets;
@@ -115,28 +108,6 @@ std::vector<Window> windows_of(const std::vector<ClipData>& clips, int window, i
   for (size_t c = 0; c < clips.size(); ++c)
     for (int s = 0; s + window <= clips[c].frames; s += stride) out.push_back({static_cast<int>(c), s});
   return out;
-}
-
-// Root-space joint positions [B, joints, 3, T] by forward kinematics from the rotations of dual
-// quaternions [B, joints, 8, T] (normalised here) and the bones [B, joints, 3]: what a decoded
-// clip's joints will be, since decoding keeps the rotations and the skeleton's bone lengths.
-torch::Tensor fk_positions(const torch::Tensor& dq, const torch::Tensor& bones, const std::vector<int>& parents) {
-  const torch::Tensor q = dq.narrow(2, 0, 4);
-  const torch::Tensor unit = q / q.norm(2, 2, true).clamp_min(1e-6);
-  std::vector<torch::Tensor> p(parents.size());
-  p[0] = torch::zeros({dq.size(0), 3, dq.size(3)}, dq.options());
-  for (size_t j = 1; j < parents.size(); ++j) {
-    const torch::Tensor r = unit.select(1, parents[j]);  // [B, 4, T]
-    const torch::Tensor w = r.select(1, 0), x = r.select(1, 1), y = r.select(1, 2), z = r.select(1, 3);
-    const torch::Tensor v = bones.select(1, static_cast<int64_t>(j)).unsqueeze(-1);  // [B, 3, 1]
-    const torch::Tensor vx = v.select(1, 0), vy = v.select(1, 1), vz = v.select(1, 2);
-    // v' = v + w t + u × t with t = 2 u × v (u the vector part).
-    const torch::Tensor tx = 2 * (y * vz - z * vy), ty = 2 * (z * vx - x * vz), tz = 2 * (x * vy - y * vx);
-    p[j] = p[parents[j]] + torch::stack({vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz),
-                                         vz + w * tz + (x * ty - y * tx)},
-                                        1);
-  }
-  return torch::stack(p, 1);
 }
 
 class Trainer {
@@ -237,9 +208,8 @@ class Trainer {
   // a run by minutes has not yet timed its first epoch).
   double learning_rate(int batches) const {
     if (planned_epochs_ <= 0) return o_.learning_rate;
-    const double t = std::min(1.0, (epoch_ + static_cast<double>(batch_) / batches) / planned_epochs_);
-    const double low = o_.learning_rate * o_.final_learning_rate_fraction;
-    return low + (o_.learning_rate - low) * 0.5 * (1 + std::cos(M_PI * t));
+    return cosine_rate(o_.learning_rate, o_.final_learning_rate_fraction,
+                       (epoch_ + static_cast<double>(batch_) / batches) / planned_epochs_);
   }
 
   // A run by minutes plans its epochs after each one from the time it took (the first is slow).

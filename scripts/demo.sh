@@ -35,7 +35,17 @@ for method in kinematic gait; do
 done
 "$puppetry" retarget builtin:dog-trot --to human -o "$out/dog_to_human.bvh" --strip "$out/dog_to_human.svg"
 "$puppetry" retarget builtin:human-walk --to hexapod --method gait -o "$out/human_to_hexapod.bvh" --strip "$out/human_to_hexapod.svg"
+echo
+echo "== neural retargeting: the human's and the dog's autoencoders and the human -> dog latent transfer"
+echo "   (cached in out/models; a first run trains small ones, about 5 minutes; scripts/tour.sh trains full ones)"
+models="$top/out/models"
+"$top/scripts/train_models.sh" "$top/build/app" "$models" 2 2 lst human-dog
 data=${PUPPETRY_DATA:-$top/../shared/data}
+lst_source=builtin:human-walk
+[ -d "$data" ] && lst_source="$data/cmu-cgspeed-mb/07_04.bvh"
+echo "== a human clip ($lst_source) drives the dog through the networks (lst), validated"
+"$puppetry" retarget "$lst_source" --to dog --method lst --models "$models" -o "$out/human_to_dog_lst.bvh" \
+  --strip "$out/human_to_dog_lst.svg" --validate "$out/human_to_dog_lst"
 if [ -d "$data" ]; then
   echo
   echo "== shared mocap: the motion core on real clips, and a creature described from a BVH file"

@@ -42,7 +42,8 @@ target_compile_definitions(transfer_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CU
 gtest_discover_tests(transfer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 if(TARGET puppetry_retarget)
-  add_executable(retarget_tests retarget/topology_test.cpp retarget/features_test.cpp retarget/autoencoder_test.cpp)
+  add_executable(retarget_tests retarget/topology_test.cpp retarget/features_test.cpp retarget/autoencoder_test.cpp
+    retarget/latent_transfer_test.cpp)
   target_compile_options(retarget_tests PRIVATE -Wno-pedantic -Wno-unused-parameter)  # libtorch's headers
   target_link_libraries(retarget_tests PRIVATE puppetry::retarget puppetry::models GTest::gtest_main)
   target_compile_definitions(retarget_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

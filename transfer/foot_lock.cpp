@@ -3,9 +3,47 @@
 #include <algorithm>
 #include <cmath>
 
+#include "motion/contacts.h"
 #include "motion/fk.h"
 
 namespace puppetry::transfer {
+
+FootGoals own_contact_goals(const motion::Motion& motion, const Body& body) {
+  const motion::ContactLabels labels = motion::label_contacts(motion, body.roles);
+  const motion::Poses poses = motion::forward_kinematics(motion);
+  const std::vector<motion::Vec3> rest = body.skeleton.rest_positions();
+  FootGoals goals;
+  goals.feet = body.roles.feet();
+  goals.soles = body.soles;
+  goals.frames = motion.frame_count();
+  goals.contact = labels.contact;
+  for (int f = 0; f < motion.frame_count(); ++f)
+    for (int sole : body.soles) goals.goal_m.push_back(poses.position(f, sole));
+  for (int sole : body.soles) goals.ground_height_m.push_back(rest[sole].y());
+  return goals;
+}
+
+void hold_stance_orientations(motion::Motion& out, const Body& body, const FootGoals& goals, int release,
+                              const SwingOrientation& swing_world) {
+  const motion::Poses fk = motion::forward_kinematics(out);
+  for (size_t i = 0; i < goals.feet.size(); ++i) {
+    const int j = goals.feet[i], parent = body.skeleton.joints[j].parent, k = static_cast<int>(i);
+    if (goals.soles[i] != j || parent < 0) continue;
+    motion::Quat hold;
+    int since_liftoff = release;
+    for (int f = 0; f < goals.frames; ++f) {
+      motion::Quat w = swing_world ? swing_world(j, f) : fk.rotation(f, j);
+      if (goals.down(k, f)) {
+        if (f == 0 || !goals.down(k, f - 1)) hold = w;
+        w = hold, since_liftoff = 0;
+      } else if (since_liftoff < release) {
+        const double u = (++since_liftoff) / (release + 1.0);
+        w = motion::slerp(hold, w, u * u * (3 - 2 * u));
+      }
+      out.rotation(f, j) = motion::normalize(motion::mul(motion::conjugate(fk.rotation(f, parent)), w));
+    }
+  }
+}
 
 int lock_stances(FootGoals& g, int release_frames) {
   int spans = 0;

@@ -2,10 +2,12 @@
 // down, let go smoothly after lift-off, then the whole-skeleton IK (motion/ik.h) to reach the goals.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "motion/ik.h"
 #include "motion/motion.h"
+#include "transfer/body.h"
 
 namespace puppetry::transfer {
 
@@ -19,6 +21,18 @@ struct FootGoals {
   motion::Vec3& at(int frame, int foot) { return goal_m[static_cast<size_t>(frame) * feet.size() + foot]; }
   bool down(int foot, int frame) const { return contact[static_cast<size_t>(foot) * frames + frame] != 0; }
 };
+
+// Goals from a motion's own contact labels: each foot's sole where the motion has it, on `body`
+// (its feet, soles and their standing heights).
+FootGoals own_contact_goals(const motion::Motion& motion, const Body& body);
+
+// Each foot whose sole is its own joint holds its world orientation from touchdown through a
+// stance, so its toes do not skate while its joint is locked, and eases over `release` frames
+// after lift-off to `swing_world(joint, frame)` (its world orientation when swinging; empty: the
+// motion's own). A sole below the foot joint (an end site) is the IK's to place: left as it is.
+using SwingOrientation = std::function<motion::Quat(int joint, int frame)>;
+void hold_stance_orientations(motion::Motion& motion, const Body& body, const FootGoals& goals, int release,
+                              const SwingOrientation& swing_world = {});
 
 // Holds every contact span's goal at its first frame's, on the ground; over `release_frames`
 // after lift-off the goal eases from the held point back to its own path. Returns the span count.

@@ -195,17 +195,7 @@ RetargetResult retarget_gait(const motion::Motion& source, const Body& sb, const
   // The generator plants its feet; the seams between spans are where locking has work to do.
   const std::vector<int> feet = tb.roles.feet();
   if (spans.size() > 1) {
-    const motion::ContactLabels labels = motion::label_contacts(out, tb.roles);
-    const motion::Poses op = motion::forward_kinematics(out);
-    const std::vector<motion::Vec3> rest = tb.skeleton.rest_positions();
-    FootGoals goals;
-    goals.feet = feet;
-    goals.soles = tb.soles;
-    goals.frames = out.frame_count();
-    goals.contact = labels.contact;
-    for (int f = 0; f < out.frame_count(); ++f)
-      for (int sole : tb.soles) goals.goal_m.push_back(op.position(f, sole));
-    for (int sole : tb.soles) goals.ground_height_m.push_back(rest[sole].y());
+    FootGoals goals = own_contact_goals(out, tb);
     lock_stances(goals, std::max(1, static_cast<int>(std::lround(0.12 * fps))));
     ReachOptions reach;
     reach.iterations = o.ik_iterations, reach.threads = o.threads;

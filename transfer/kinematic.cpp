@@ -217,29 +217,12 @@ FootGoals foot_goals(const Paced& p, const Body& sb, const Body& tb, const Corre
 }
 
 // Each foot whose sole is its own joint turns as its driver does (a stepped foot stays level under
-// the heading) and holds its touchdown orientation through a stance, eased out over `release`
-// frames after lift-off, so its toes do not skate while its joint is locked. A sole below the
-// foot joint (an end site) is the IK's to place: that foot is left as the IK turned it.
+// the heading) and holds its touchdown orientation through a stance (hold_stance_orientations).
 void orient_feet(motion::Motion& out, const Body& tb, const FootGoals& goals, const std::vector<int>& driver,
                  const std::vector<motion::Quat>& turns, const std::vector<motion::Quat>& heading, int source_joints, int release) {
-  const motion::Poses fk = motion::forward_kinematics(out);
-  for (size_t i = 0; i < goals.feet.size(); ++i) {
-    const int j = goals.feet[i], parent = tb.skeleton.joints[j].parent, k = static_cast<int>(i);
-    if (goals.soles[i] != j) continue;
-    motion::Quat hold;
-    int since_liftoff = release;
-    for (int f = 0; f < goals.frames; ++f) {
-      motion::Quat w = driver[j] >= 0 ? motion::mul(heading[f], turns[static_cast<size_t>(f) * source_joints + driver[j]]) : heading[f];
-      if (goals.down(k, f)) {
-        if (f == 0 || !goals.down(k, f - 1)) hold = w;
-        w = hold, since_liftoff = 0;
-      } else if (since_liftoff < release) {
-        const double u = (++since_liftoff) / (release + 1.0);
-        w = motion::slerp(hold, w, u * u * (3 - 2 * u));
-      }
-      out.rotation(f, j) = motion::normalize(motion::mul(motion::conjugate(fk.rotation(f, parent)), w));
-    }
-  }
+  hold_stance_orientations(out, tb, goals, release, [&](int j, int f) {
+    return driver[j] >= 0 ? motion::mul(heading[f], turns[static_cast<size_t>(f) * source_joints + driver[j]]) : heading[f];
+  });
 }
 
 }  // namespace
@@ -274,14 +257,7 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
   reach_goals(out, goals, reach);
   orient_feet(out, tb, goals, driver, turns, p.heading, p.poses.joints, release);
 
-  const motion::ContactLabels own = motion::label_contacts(out, tb.roles);
-  const motion::Poses op = motion::forward_kinematics(out);
-  for (size_t i = 0; i < goals.feet.size(); ++i) {
-    for (int f = 0; f < F; ++f) {
-      goals.contact[i * F + f] = own.in_contact(static_cast<int>(i), f);
-      goals.at(f, static_cast<int>(i)) = op.position(f, tb.soles[i]);
-    }
-  }
+  goals = own_contact_goals(out, tb);
   lock_stances(goals, release);
   const motion::IkSummary ik = reach_goals(out, goals, reach);
   orient_feet(out, tb, goals, driver, turns, p.heading, p.poses.joints, release);

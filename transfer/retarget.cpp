@@ -1,5 +1,8 @@
 #include "transfer/retarget.h"
 
+#include <algorithm>
+#include <map>
+
 #include <cmath>
 #include <cstdio>
 
@@ -8,11 +11,39 @@
 
 namespace puppetry::transfer {
 
-std::vector<std::string> method_names() { return {"kinematic", "gait"}; }
+namespace {
+
+// Methods a binary adds (puppetry-ae, which links the networks, adds the neural ones).
+std::map<std::string, MethodFunction>& registered() {
+  static std::map<std::string, MethodFunction> methods;
+  return methods;
+}
+
+}  // namespace
+
+std::vector<std::string> method_names() {
+  std::vector<std::string> names = {"kinematic", "gait"};
+  for (const auto& [name, f] : registered()) names.push_back(name);
+  return names;
+}
+
+const std::vector<std::string>& neural_method_names() {
+  static const std::vector<std::string> names = {"lst", "sls", "fnn", "lst-unaligned", "lst-nocontext", "lst-latent", "lst-nophase"};
+  return names;
+}
+
+void register_method(const std::string& name, MethodFunction method) { registered()[name] = std::move(method); }
 
 void RetargetOptions::validate() const {
   auto fail = [](const std::string& field, const std::string& why) { throw motion::Error("retarget option " + field + ": " + why); };
-  if (method != "kinematic" && method != "gait") fail("--method", "'" + method + "' is not a method (kinematic, gait)");
+  const std::vector<std::string> names = method_names();
+  if (std::find(names.begin(), names.end(), method) == names.end()) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    fail("--method", "'" + method + "' is not a method (" + list + ")");
+  }
+  if (neural_root != "source" && neural_root != "network") fail("--root", "must be source or network");
+  if (contacts != "source" && contacts != "own") fail("--contacts", "must be source or own");
   if (!(fps == 0 || (fps >= 1 && fps <= 1000))) fail("--fps", "must be in [1, 1000] (0: the source's)");
   if (!(stride_warp >= 0.25 && stride_warp <= 4)) fail("--stride-warp", "must be in [0.25, 4]");
   if (!(ik_iterations >= 1 && ik_iterations <= 100)) fail("--ik-iterations", "must be in [1, 100]");
@@ -32,7 +63,9 @@ RetargetResult retarget(const motion::Motion& source, const Body& sb, const Body
   }
   if (!(sb.leg_length_m > 0)) throw motion::Error(sb.name + ": no feet found with a leg above them (leg length 0); give --roles");
   if (!(tb.leg_length_m > 0)) throw motion::Error(tb.name + ": the target's feet have no leg above them (leg length 0)");
-  return o.method == "gait" ? retarget_gait(source, sb, tb, o) : retarget_kinematic(source, sb, tb, c, o);
+  if (o.method == "gait") return retarget_gait(source, sb, tb, o);
+  if (o.method == "kinematic") return retarget_kinematic(source, sb, tb, c, o);
+  return registered().at(o.method)(source, sb, tb, o);
 }
 
 }  // namespace puppetry::transfer

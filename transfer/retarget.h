@@ -6,6 +6,7 @@
 //   gait       measured gait transfer: the source's gait analysed span by span drives the target's
 //              procedural gait generator (gait_transfer.h).
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,10 @@
 namespace puppetry::transfer {
 
 struct RetargetOptions {
-  std::string method = "kinematic";  // "kinematic" or "gait"
+  std::string method = "kinematic";  // "kinematic", "gait" or a registered method (method_names())
+  std::string models;        // neural methods: the folder of trained models (train-transfer's)
+  std::string neural_root = "source";  // neural methods: the root travels as the source's, scaled ("source"), or as decoded ("network")
+  std::string contacts = "source";  // neural methods: feet locked on the source's stances ("source") or the network's ("own")
   bool froude_time = true;   // time scaled by √(Lt/Ls), dynamic similarity; false: the source's timing kept
   double fps = 0;            // output frame rate; 0: the source's
   double stride_warp = 1;    // scales the target's steps along its heading, on top of the leg-length ratio
@@ -56,8 +60,13 @@ struct RetargetResult {
 RetargetResult retarget(const motion::Motion& source, const Body& source_body, const Body& target,
                         const Correspondence& correspondence, const RetargetOptions& options);
 
-// The methods' names, for help and errors.
+// The methods' names, for help and errors: the two here and those registered.
 std::vector<std::string> method_names();
+// The neural methods (retarget/), registered by the binaries that link the networks.
+const std::vector<std::string>& neural_method_names();
+using MethodFunction =
+    std::function<RetargetResult(const motion::Motion& source, const Body& source_body, const Body& target, const RetargetOptions& options)>;
+void register_method(const std::string& name, MethodFunction method);
 
 // The kinematic method alone.
 RetargetResult retarget_kinematic(const motion::Motion& source, const Body& source_body, const Body& target,

@@ -1,6 +1,8 @@
 // End to end: train-ae, reconstruct and eval-ae, their files, their errors and a Ctrl-C.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
@@ -116,6 +118,92 @@ TEST_F(CliAutoencoder, CtrlCSavesAndResumeFinishes) {
   EXPECT_FALSE(fs::exists(model + ".ckpt"));
   fs::remove(model);
   fs::remove(model + ".curve.svg");
+}
+
+// The neural retargeting path end to end: two small autoencoders, a transfer between them, a
+// human clip through it onto the dog, and what it refuses.
+TEST(CliTransfer, TrainsATransferAndRetargetsAHumanOntoTheDogThroughIt) {
+  const std::string root = tmp("lst_" + std::to_string(::getpid())), models = root + "/models";
+  fs::create_directories(models);
+  for (const std::string creature : {"human", "dog"}) {
+    const std::string data = root + "/" + creature;
+    fs::create_directories(data);
+    const std::vector<std::string> gaits = creature == "human" ? std::vector<std::string>{"walk", "jog", "run", "idle"}
+                                                               : std::vector<std::string>{"walk", "trot", "gallop", "idle"};
+    for (const std::string& gait : gaits) {
+      const auto r = run("gait --creature " + creature + " --gait " + gait + " --seconds 4 --fps 30 -o " + data + "/" + gait + ".bvh");
+      ASSERT_EQ(r.status, 0) << r.err;
+    }
+    const auto r = run("train-ae --data " + data + " --out " + models + "/" + creature + ".pmodel --species " + creature +
+                       " --epochs 4 --window 32 --channels 8,8,12,16 --kernel 5 --batch 16 --stride 8 --threads 1");
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  auto r = run("retarget builtin:human-walk --to dog --method lst --models " + models + " -o " + root + "/none.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("train it with puppetry train-transfer"), std::string::npos) << r.err;
+  r = run("train-transfer --models " + models + " --from human --to dog --method lst --epochs 2 --threads 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("chose epoch"), std::string::npos) << r.out;
+  ASSERT_TRUE(fs::exists(models + "/lst/human-dog.map"));
+  EXPECT_FALSE(fs::exists(models + "/lst/human-dog.map.ckpt"));
+
+  // `puppetry retarget` hands a neural method over to puppetry-ae and writes a dog clip.
+  const std::string out = root + "/dog.bvh";
+  r = run("retarget builtin:human-walk --to dog --method lst --models " + models + " -o " + out + " --summary " + root + "/s.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("-> dog (lst)"), std::string::npos) << r.out;
+  const puppetry::motion::Motion dog = puppetry::motion::read_bvh(out);
+  EXPECT_EQ(dog.joint_count(), 21);
+  const auto summary = nlohmann::json::parse(puppetry::motion::read_file(root + "/s.json"));
+  EXPECT_EQ(summary["method"], "lst");
+  EXPECT_NEAR(summary["seconds"].get<double>(), dog.duration_s(), 0.05);
+
+  // Streaming: frames in on stdin, the dog's out as they settle, a fixed latency behind.
+  r = run("gait --creature human --gait walk --seconds 4 --fps 60 -o " + root + "/walk.bvh");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run("retarget - --stream --to dog --method lst --models " + models + " -o " + root + "/stream.bvh < " + root + "/walk.bvh");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("at most 15 frames (0.50 s) behind"), std::string::npos) << r.err;
+  std::string streamed = puppetry::motion::read_file(root + "/stream.bvh");
+  const size_t motion_at = streamed.find("Frame Time:");
+  ASSERT_NE(motion_at, std::string::npos);
+  const size_t body = streamed.find('\n', motion_at) + 1;
+  const long lines = std::count(streamed.begin() + static_cast<long>(body), streamed.end(), '\n');
+  // 4 s of human at the dog's pace (× √(L_dog / L_human) ≈ 0.69) at 30 fps, less the frames still in the window.
+  EXPECT_NEAR(lines, 4 * 0.69 * 30 - 15, 8);
+  const size_t count_at = streamed.find("Frames: 0");
+  ASSERT_NE(count_at, std::string::npos) << "a stream's frame count is not known as it is written";
+  streamed.replace(count_at, 9, "Frames: " + std::to_string(lines));
+  const puppetry::motion::Motion live = puppetry::motion::parse_bvh(streamed, "stream");
+  EXPECT_EQ(live.joint_count(), 21);
+  EXPECT_NEAR(live.fps(), 30, 1e-6);
+  // A broken frame line is refused by its line number.
+  std::string broken = puppetry::motion::read_file(root + "/walk.bvh");
+  broken.insert(broken.find('\n', broken.find("Frame Time:") + 200 * 0) + 1, "0 0 oops\n");
+  puppetry::motion::write_file_atomic(root + "/broken.bvh", broken);
+  r = run("retarget - --stream --to dog --method lst --models " + models + " -o " + root + "/broken_out.bvh < " + root + "/broken.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("not a frame of the header's skeleton"), std::string::npos) << r.err;
+
+  // Refusals: no transfer for the other direction, a corrupted model, an unknown method, a target
+  // the networks were not trained for.
+  r = run("retarget builtin:dog-trot --to human --method lst --models " + models + " -o " + root + "/none.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no lst model from dog to human"), std::string::npos) << r.err;
+  std::string bytes = puppetry::motion::read_file(models + "/lst/human-dog.map");
+  bytes[bytes.size() - 40] ^= 0x11;
+  puppetry::motion::write_file_atomic(models + "/lst/human-dog.map", bytes);
+  r = run("retarget builtin:human-walk --to dog --method lst --models " + models + " -o " + root + "/none.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("checksum"), std::string::npos) << r.err;
+  r = run("retarget builtin:human-walk --to dog --method lstm --models " + models + " -o " + root + "/none.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is not a method"), std::string::npos) << r.err;
+  r = run("train-transfer --models " + models + " --from human --to dog --method lstx --epochs 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("not a neural method"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root + "/none.bvh"));
+  fs::remove_all(root);
 }
 
 }  // namespace
