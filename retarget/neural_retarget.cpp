@@ -60,6 +60,7 @@ NeuralModels load_neural_models(const std::string& dir, const std::string& metho
 
 transfer::RetargetResult retarget_neural(const motion::Motion& source, const transfer::Body& sb, const NeuralModels& models,
                                          const transfer::RetargetOptions& o) {
+  if (!o.froude_time) throw motion::Error("--time keep: the neural methods pace by equal Froude number, as their training pairs were made");
   const TransferSpec& spec = models.map.spec;
   const transfer::Body species = transfer::load_body(spec.source_creature), tb = transfer::load_body(spec.target_creature);
   transfer::RetargetResult result;

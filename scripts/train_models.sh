@@ -17,12 +17,25 @@ for s in $species; do
   "$here/procedural_set.sh" "$bin/puppetry" "$s" "$models/data/$s"
   resume=()
   [ -f "$models/$s.pmodel.ckpt" ] && resume=(--resume)
-  "$bin/puppetry" train-ae --data "$models/data/$s" --out "$models/$s.pmodel" --species "$s" --minutes "$ae_minutes" \
+  # The sets are canonical already (metres, Y-up): detection would turn the hexapod, knees high, upside down.
+  "$bin/puppetry" train-ae --data "$models/data/$s" --out "$models/$s.pmodel" --species "$s" --minutes "$ae_minutes" --up y --unit m \
     --threads 1 "${resume[@]}" > "$models/$s.train.log" 2>&1 &
   pids+=($!)
 done
 for p in "${pids[@]}"; do wait "$p"; done
 for method in ${methods//,/ }; do
+  if [ "$method" = sls ]; then
+    # The shared latent space (human and dog): a dog autoencoder without its tail, so both latents
+    # have one size, then both trained together (twice a map's minutes).
+    if [ ! -f "$models/dog-notail.pmodel" ]; then
+      [ -d "$models/data/dog" ] || "$here/procedural_set.sh" "$bin/puppetry" dog "$models/data/dog"
+      "$bin/puppetry" train-ae --data "$models/data/dog" --out "$models/dog-notail.pmodel" --species dog --minutes "$ae_minutes" \
+        --up y --unit m --not-primal Tail1 --threads 1 > "$models/dog-notail.train.log" 2>&1
+    fi
+    [ -f "$models/sls/human-dog.map" ] || "$bin/puppetry" train-transfer --models "$models" --from human --to dog --method sls \
+      --target-model "$models/dog-notail.pmodel" --minutes $((2 * transfer_minutes)) 2>> "$models/transfer.log"
+    continue
+  fi
   for pair in ${pairs//,/ }; do
     from=${pair%-*} to=${pair#*-}
     [ -f "$models/$method/$from-$to.map" ] && continue
