@@ -184,7 +184,7 @@ std::string error_lines(const std::string& name, const retarget::ClipErrors& e) 
 
 struct TrainCommand {
   std::vector<std::string> data;
-  std::string out, species, channels, curve, json_path;
+  std::string out, species, channels, curve, json_path, reference;
   std::vector<std::string> dropped, not_primal;
   FrameOptions frame;
   retarget::TrainOptions train;
@@ -217,7 +217,15 @@ std::vector<retarget::TrainClip> load_clips(const retarget::AeModel& model, cons
 int run_train(TrainCommand& o) {
   retarget::set_cpu_threads(o.threads);
   const std::vector<std::string> files = bvh_files(o.data);
-  const motion::Motion reference = load_canonical(files[0], o.frame);
+  // The model's skeleton (its rest offsets, heading frame and primal joints) is one file's: the first
+  // unless named, so that a set mixing rigs of one topology keeps the rig the model is meant for.
+  std::string reference_file = files[0];
+  if (!o.reference.empty()) {
+    const auto it = std::find_if(files.begin(), files.end(), [&](const std::string& f) { return fs::path(f).filename() == o.reference; });
+    if (it == files.end()) throw motion::Error("--reference " + o.reference + ": not one of the training files");
+    reference_file = *it;
+  }
+  const motion::Motion reference = load_canonical(reference_file, o.frame);
   retarget::ModelSpec spec = retarget::spec_for(reference, o.species.empty() ? fs::path(files[0]).parent_path().filename().string() : o.species);
   spec.dropped = o.dropped;
   for (const std::string& name : o.not_primal) {
@@ -310,6 +318,7 @@ Runner add_train_ae_command(CLI::App& app) {
   cmd->add_option("--data", o->data, "BVH files or directories of them (one skeleton)")->required();
   cmd->add_option("--out", o->out, "Model file to write (.pmodel); OUT.ckpt holds the checkpoint meanwhile")->required();
   cmd->add_option("--species", o->species, "Name of the species (default: the data folder's name)");
+  cmd->add_option("--reference", o->reference, "The file (by name) whose skeleton the model takes (default: the first)");
   cmd->add_option("--epochs", o->train.epochs, "Epochs to train (0: as many as --minutes allow)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--minutes", o->train.minutes, "Wall-clock budget (0: none)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", o->train.batch, "Windows per step")->capture_default_str()->check(CLI::PositiveNumber);

@@ -137,13 +137,13 @@ Runner add_eval_retarget_command(CLI::App& app) {
         }
       }
       for (const std::string& f : bvh_files(data / "cmu-cgspeed-mb")) {
-        jobs.push_back({"human -> dog", method, fs::path(f).stem().string(), f, "dog", "", true});
-        jobs.push_back({"human -> hexapod", method, fs::path(f).stem().string(), f, "hexapod", "", true});
+        jobs.push_back({"human -> dog", method, fs::path(f).stem().string(), f, "dog", "", true, ""});
+        jobs.push_back({"human -> hexapod", method, fs::path(f).stem().string(), f, "hexapod", "", true, ""});
       }
       for (const std::string& f : bvh_files(data / "mesh2motion-cc0" / "bvh", "human_"))
-        jobs.push_back({"human -> dog", method, fs::path(f).stem().string(), f, "dog", "", true});
+        jobs.push_back({"human -> dog", method, fs::path(f).stem().string(), f, "dog", "", true, ""});
       for (const std::string& f : bvh_files(data / "mann-dog" / "bvh"))
-        jobs.push_back({"dog -> human", method, fs::path(f).stem().string(), f, "human", "", true});
+        jobs.push_back({"dog -> human", method, fs::path(f).stem().string(), f, "human", "", true, ""});
     }
     std::fprintf(stderr, "eval-retarget: %zu pairs, %zu jobs; realism sets from %s\n", pair_count, jobs.size(), data.c_str());
     fs::create_directories(out / "sources");

@@ -212,36 +212,57 @@ int run_stream(const StreamRequest& r) {
                                                               motion::detect_roles(motion::rest_motion(skeleton, 2, frame_time_s)), name));
   const retarget::NeuralModels models = retarget::load_neural_models(r.options.models, r.options.method, from, species_of(target));
   retarget::StreamRetargeter stream(models, skeleton, frame_time_s, r.options);
-  std::FILE* out = r.output == "-" ? stdout : std::fopen(r.output.c_str(), "w");
+  // A file grows beside its name and is renamed whole at the end, its frame count filled in; on
+  // stdout the count is not known while it streams (0).
+  const bool to_file = r.output != "-";
+  const std::string partial = r.output + ".partial";
+  std::FILE* out = to_file ? std::fopen(partial.c_str(), "w") : stdout;
   if (!out) throw motion::Error(r.output + ": cannot write");
-  // The output's header; its frame count is not known while it streams (0).
+  const auto abandon = [&] {
+    if (to_file) std::fclose(out), std::remove(partial.c_str());
+  };
   std::string head = motion::format_bvh(motion::rest_motion(models.target.spec.skeleton, 1, stream.frame_time_s()));
-  head = head.substr(0, head.find("Frames:"));
-  std::fprintf(out, "%sFrames: 0\nFrame Time: %.9g\n", head.c_str(), stream.frame_time_s());
+  head = head.substr(0, head.find("Frames:")) + "Frames: ";
+  const long count_at = static_cast<long>(head.size());
+  std::fprintf(out, "%s%-12d\nFrame Time: %.9g\n", head.c_str(), 0, stream.frame_time_s());
   std::fflush(out);
   std::fprintf(stderr, "stream: %s -> %s (%s); output at %.0f fps, at most %d frames (%.2f s) behind its paced source\n", from.c_str(),
                target.name.c_str(), r.options.method.c_str(), 1 / stream.frame_time_s(), stream.latency_frames(),
                stream.latency_frames() * stream.frame_time_s());
   long long frames_out = 0;
-  while (std::getline(*in, line)) {
-    ++line_number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    motion::Motion frame;
-    try {
-      frame = motion::parse_bvh(prefix + line + "\n", name + " (frame line " + std::to_string(line_number) + ")");
-    } catch (const motion::Error& e) {
-      if (out != stdout) std::fclose(out);
-      throw motion::Error(name + ":" + std::to_string(line_number) + ": not a frame of the header's skeleton (" + e.what() + ")");
-    }
-    for (const motion::Motion& m : stream.push(frame)) {
+  const auto write = [&](const std::vector<motion::Motion>& frames) {
+    for (const motion::Motion& m : frames) {
       const std::string text = motion::format_bvh(m);
       const size_t last = text.rfind('\n', text.size() - 2);
       std::fputs(text.c_str() + last + 1, out);
       ++frames_out;
     }
     std::fflush(out);
+  };
+  try {
+    while (std::getline(*in, line)) {
+      ++line_number;
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      motion::Motion frame;
+      try {
+        frame = motion::parse_bvh(prefix + line + "\n", name + " (frame line " + std::to_string(line_number) + ")");
+      } catch (const motion::Error& e) {
+        throw motion::Error(name + ":" + std::to_string(line_number) + ": not a frame of the header's skeleton (" + e.what() + ")");
+      }
+      write(stream.push(frame));
+    }
+    write(stream.flush());  // the frames still in the window, the last source frame held
+  } catch (...) {
+    abandon();
+    throw;
   }
-  if (out != stdout) std::fclose(out);
+  if (to_file) {
+    const bool ok = std::fseek(out, count_at, SEEK_SET) == 0 && std::fprintf(out, "%-12lld", frames_out) == 12;
+    if (std::fclose(out) != 0 || !ok || std::rename(partial.c_str(), r.output.c_str()) != 0) {
+      std::remove(partial.c_str());
+      throw motion::Error(r.output + ": cannot write");
+    }
+  }
   std::fprintf(stderr, "stream: %lld frames out\n", frames_out);
   return kExitOk;
 }

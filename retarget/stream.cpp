@@ -66,15 +66,32 @@ std::vector<motion::Motion> StreamRetargeter::push(const motion::Motion& frame) 
   for (; paced_ * dt / pace_ <= now_s + 1e-9; ++paced_) {
     const double t = paced_ * dt / pace_;
     const double u = inputs_ == 0 ? 1.0 : std::clamp(1 - (now_s - t) / source_dt_, 0.0, 1.0);
-    motion::Motion m = between(previous_input_, frame, u);
-    m.frame_time_s = dt;
-    buffer_.push_back(std::move(m));
-    if (static_cast<int>(buffer_.size()) > window_) buffer_.pop_front();
-    if (static_cast<int>(buffer_.size()) == window_ && (paced_ + 1) % hop_ == 0) run_window(out);
+    add_paced(between(previous_input_, frame, u), out);
   }
   previous_input_ = frame;
   ++inputs_;
   return out;
+}
+
+std::vector<motion::Motion> StreamRetargeter::flush() {
+  std::vector<motion::Motion> out;
+  if (inputs_ == 0) return out;
+  const long long due = paced_, before = emitted_;
+  for (; emitted_ < due; ++paced_) add_paced(previous_input_, out);
+  out.resize(static_cast<size_t>(due - before));
+  emitted_ = due;
+  return out;
+}
+
+void StreamRetargeter::add_paced(motion::Motion frame, std::vector<motion::Motion>& out) {
+  frame.frame_time_s = 1.0 / models_.source.spec.fps;
+  buffer_.push_back(std::move(frame));
+  if (static_cast<int>(buffer_.size()) > window_) buffer_.pop_front();
+  if (static_cast<int>(buffer_.size()) == window_ && (paced_ + 1) % hop_ == 0) {
+    const size_t before = out.size();
+    run_window(out);
+    emitted_ += static_cast<long long>(out.size() - before);
+  }
 }
 
 void StreamRetargeter::run_window(std::vector<motion::Motion>& out) {

@@ -18,11 +18,14 @@ class StreamRetargeter {
                    const transfer::RetargetOptions& options);
   // One source frame (a 1-frame motion on the source skeleton) in; the target frames now due out.
   std::vector<motion::Motion> push(const motion::Motion& frame);
+  // At the end of the input: the frames still due (the last frame held while the windows finish).
+  std::vector<motion::Motion> flush();
   // Output frames between a source frame's time (paced) and its target frame's leaving, at most.
   int latency_frames() const { return hop_ + lookahead_ - 1; }
   double frame_time_s() const { return 1.0 / models_.target.spec.fps; }
 
  private:
+  void add_paced(motion::Motion frame, std::vector<motion::Motion>& out);
   void run_window(std::vector<motion::Motion>& out);
   motion::Motion emit(const torch::Tensor& column);
 
@@ -31,7 +34,7 @@ class StreamRetargeter {
   transfer::Body species_, target_;
   double source_dt_ = 0, pace_ = 1, scale_ = 1;
   int window_ = 64, hop_ = 8, lookahead_ = 8;
-  long long inputs_ = 0, paced_ = 0;  // source frames in, paced frames made
+  long long inputs_ = 0, paced_ = 0, emitted_ = 0;  // source frames in, paced frames made, target frames out
   motion::Motion previous_input_;
   std::deque<motion::Motion> buffer_;  // the last window's paced frames (1-frame motions)
   torch::Tensor settled_;              // the previous window's decode of the frames the next one emits

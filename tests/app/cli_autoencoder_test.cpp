@@ -100,6 +100,10 @@ TEST_F(CliAutoencoder, RefusesForeignClipsBadModelsAndImpossibleOptions) {
   r = run("train-ae --data " + dir_ + "/trot.bvh " + dir_ + "/walk.bvh --out " + tmp("ae_none.pmodel") + " --epochs 1" + tiny());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("at least 3 files"), std::string::npos) << r.err;
+  r = run("train-ae --data " + dir_ + " --out " + tmp("ae_none.pmodel") + " --epochs 1 --reference trott.bvh" + tiny());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--reference trott.bvh: not one of the training files"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp("ae_none.pmodel")));
   fs::remove(model);
 }
 
@@ -164,17 +168,16 @@ TEST(CliTransfer, TrainsATransferAndRetargetsAHumanOntoTheDogThroughIt) {
   r = run("retarget - --stream --to dog --method lst --models " + models + " -o " + root + "/stream.bvh < " + root + "/walk.bvh");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("at most 15 frames (0.50 s) behind"), std::string::npos) << r.err;
-  std::string streamed = puppetry::motion::read_file(root + "/stream.bvh");
+  const std::string streamed = puppetry::motion::read_file(root + "/stream.bvh");
   const size_t motion_at = streamed.find("Frame Time:");
   ASSERT_NE(motion_at, std::string::npos);
   const size_t body = streamed.find('\n', motion_at) + 1;
   const long lines = std::count(streamed.begin() + static_cast<long>(body), streamed.end(), '\n');
-  // 4 s of human at the dog's pace (× √(L_dog / L_human) ≈ 0.69) at 30 fps, less the frames still in the window.
-  EXPECT_NEAR(lines, 4 * 0.69 * 30 - 15, 8);
-  const size_t count_at = streamed.find("Frames: 0");
-  ASSERT_NE(count_at, std::string::npos) << "a stream's frame count is not known as it is written";
-  streamed.replace(count_at, 9, "Frames: " + std::to_string(lines));
+  // 4 s of human at the dog's pace (× √(L_dog / L_human) ≈ 0.69) at 30 fps, every frame out at the end.
+  EXPECT_NEAR(lines, 4 * 0.69 * 30, 3);
+  // A file gets its frame count once the stream ends, and reads back as a whole clip.
   const puppetry::motion::Motion live = puppetry::motion::parse_bvh(streamed, "stream");
+  EXPECT_EQ(live.frame_count(), lines);
   EXPECT_EQ(live.joint_count(), 21);
   EXPECT_NEAR(live.fps(), 30, 1e-6);
   // A broken frame line is refused by its line number.
@@ -184,6 +187,8 @@ TEST(CliTransfer, TrainsATransferAndRetargetsAHumanOntoTheDogThroughIt) {
   r = run("retarget - --stream --to dog --method lst --models " + models + " -o " + root + "/broken_out.bvh < " + root + "/broken.bvh");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("not a frame of the header's skeleton"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root + "/broken_out.bvh")) << "a refused stream leaves no file";
+  EXPECT_FALSE(fs::exists(root + "/broken_out.bvh.partial"));
 
   // Refusals: no transfer for the other direction, a corrupted model, an unknown method, a target
   // the networks were not trained for.
