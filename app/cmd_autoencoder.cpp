@@ -13,11 +13,15 @@
 #include "commands.h"
 #include "metrics/svg.h"
 #include "motion/bvh.h"
+#include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/fk.h"
+#include "motion/roles.h"
 #include "retarget/cpu.h"
 #include "retarget/evaluate.h"
 #include "retarget/training.h"
+#include "transfer/analysis.h"
 
 namespace puppetry::app {
 
@@ -185,7 +189,7 @@ std::string error_lines(const std::string& name, const retarget::ClipErrors& e) 
 struct TrainCommand {
   std::vector<std::string> data;
   std::string out, species, channels, curve, json_path, reference;
-  std::vector<std::string> dropped, not_primal;
+  std::vector<std::string> dropped, not_primal, dummies;
   FrameOptions frame;
   retarget::TrainOptions train;
   int window = 64, kernel = retarget::NetworkConfig{}.kernel, downsample = retarget::NetworkConfig{}.downsample_levels, threads = 0;
@@ -214,6 +218,21 @@ std::vector<retarget::TrainClip> load_clips(const retarget::AeModel& model, cons
   return clips;
 }
 
+// Each dummy joint hangs from the root and points backward at a tenth of the leg's length, where a
+// quadruped's tail is: a bone of its own, so its effector is a point apart from the root.
+motion::Motion with_dummy_joints(const motion::Motion& reference, const std::vector<std::string>& names) {
+  if (names.empty()) return reference;
+  const motion::Roles roles = motion::detect_roles(reference);
+  const double leg_m = motion::leg_length(reference.skeleton, roles);
+  if (!(leg_m > 0)) throw motion::Error("--dummy: the reference clip has no legs to size a dummy joint by");
+  const double yaw = transfer::heading_yaw_rad(reference, roles, motion::forward_kinematics(reference)).front();
+  const motion::Vec3 back_world(-std::sin(yaw) * 0.1 * leg_m, 0, -std::cos(yaw) * 0.1 * leg_m);
+  const motion::Vec3 back = motion::rotate(motion::conjugate(reference.rotation(0, 0)), back_world);
+  motion::Motion m = reference;
+  for (const std::string& name : names) m = motion::add_leaf_joint(m, name, 0, back);
+  return m;
+}
+
 int run_train(TrainCommand& o) {
   retarget::set_cpu_threads(o.threads);
   const std::vector<std::string> files = bvh_files(o.data);
@@ -225,8 +244,11 @@ int run_train(TrainCommand& o) {
     if (it == files.end()) throw motion::Error("--reference " + o.reference + ": not one of the training files");
     reference_file = *it;
   }
-  const motion::Motion reference = load_canonical(reference_file, o.frame);
+  const motion::Motion reference = with_dummy_joints(load_canonical(reference_file, o.frame), o.dummies);
   retarget::ModelSpec spec = retarget::spec_for(reference, o.species.empty() ? fs::path(files[0]).parent_path().filename().string() : o.species);
+  spec.dummies = o.dummies;
+  for (const std::string& name : o.dummies)
+    if (std::find(spec.primal.begin(), spec.primal.end(), name) == spec.primal.end()) spec.primal.push_back(name);
   spec.dropped = o.dropped;
   for (const std::string& name : o.not_primal) {
     const auto it = std::find(spec.primal.begin(), spec.primal.end(), name);
@@ -318,6 +340,8 @@ Runner add_train_ae_command(CLI::App& app) {
   cmd->add_option("--data", o->data, "BVH files or directories of them (one skeleton)")->required();
   cmd->add_option("--out", o->out, "Model file to write (.pmodel); OUT.ckpt holds the checkpoint meanwhile")->required();
   cmd->add_option("--species", o->species, "Name of the species (default: the data folder's name)");
+  cmd->add_option("--dummy", o->dummies, "Dummy joints to add under the root, kept as end effectors (a human's 'Tail', so its "
+                                         "latent has the dog's size for a shared latent space)");
   cmd->add_option("--reference", o->reference, "The file (by name) whose skeleton the model takes (default: the first)");
   cmd->add_option("--epochs", o->train.epochs, "Epochs to train (0: as many as --minutes allow)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--minutes", o->train.minutes, "Wall-clock budget (0: none)")->check(CLI::NonNegativeNumber);

@@ -54,12 +54,14 @@ void configure(const std::string& method, retarget::TransferSpec& spec, retarget
     latent_only();
   } else if (method == "lst-nophase") {
     spec.network.conditioned = false;
-  } else if (method == "sls") {
+  } else if (method == "sls" || method == "sls-dummy") {
+    // One method, two ways to match the latents' sizes (the names keep both side by side): sls by
+    // joint removal (the dog's tail pooled away), sls-dummy by a dummy joint (a tail added to the human).
     spec.shared = true;
     if (spec.source_channels != spec.target_channels || spec.time_ratio != 1)
-      throw motion::Error("--method sls: the autoencoders' latents differ in size (" + std::to_string(spec.source_channels) + " and " +
-                          std::to_string(spec.target_channels) + " channels): give them as many primal joints (train-ae --not-primal, "
-                          "e.g. a dog's Tail1) with --source-model/--target-model");
+      throw motion::Error("--method " + method + ": the autoencoders' latents differ in size (" + std::to_string(spec.source_channels) +
+                          " and " + std::to_string(spec.target_channels) + " channels): give them as many primal joints (train-ae "
+                          "--not-primal Tail1 for the dog, or --dummy Tail for the human) with --source-model/--target-model");
     // Fine-tuning trained autoencoders: a tenth of the map's rate, so they keep what they know.
     if (!train.learning_rate_given) train.learning_rate = 1e-4;
   } else {
@@ -163,7 +165,7 @@ Runner add_train_transfer_command(CLI::App& app) {
   cmd->add_option("--models", o->models, "Models folder: FROM.pmodel and TO.pmodel in, METHOD/FROM-TO.map out")->required();
   cmd->add_option("--from", o->from, "Source creature (built-in)")->capture_default_str();
   cmd->add_option("--to", o->to, "Target creature (built-in)")->capture_default_str();
-  cmd->add_option("--method", o->method, "lst (full), sls (shared latent space), fnn (the thesis's), or an ablation: lst-unaligned, lst-nocontext, lst-latent, lst-nophase")
+  cmd->add_option("--method", o->method, "lst (full), sls or sls-dummy (shared latent space: sizes matched by joint removal or a dummy joint), fnn (the thesis's), or an ablation: lst-unaligned, lst-nocontext, lst-latent, lst-nophase")
       ->capture_default_str();
   cmd->add_option("--source-model", o->source_model, "The source's autoencoder (default MODELS/FROM.pmodel)");
   cmd->add_option("--target-model", o->target_model, "The target's autoencoder (default MODELS/TO.pmodel)");
@@ -221,7 +223,7 @@ int run_stream(const StreamRequest& r) {
   const auto abandon = [&] {
     if (to_file) std::fclose(out), std::remove(partial.c_str());
   };
-  std::string head = motion::format_bvh(motion::rest_motion(models.target.spec.skeleton, 1, stream.frame_time_s()));
+  std::string head = motion::format_bvh(retarget::without_dummies(models.target, motion::rest_motion(models.target.spec.skeleton, 1, stream.frame_time_s())));
   head = head.substr(0, head.find("Frames:")) + "Frames: ";
   const long count_at = static_cast<long>(head.size());
   std::fprintf(out, "%s%-12d\nFrame Time: %.9g\n", head.c_str(), 0, stream.frame_time_s());

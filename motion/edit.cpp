@@ -355,4 +355,26 @@ void stand_at_origin(Skeleton& s) {
   s.joints[0].offset.y() = -lowest;
 }
 
+Motion add_leaf_joint(const Motion& m, const std::string& name, int parent, const Vec3& offset) {
+  if (parent < 0 || parent >= m.joint_count()) throw Error("add joint '" + name + "': no parent joint " + std::to_string(parent));
+  if (m.skeleton.find(name) >= 0) throw Error("add joint '" + name + "': the skeleton has one");
+  if (!offset.allFinite()) throw Error("add joint '" + name + "': a non-finite offset");
+  Motion out;
+  out.skeleton = m.skeleton;
+  out.frame_time_s = m.frame_time_s;
+  Joint joint;
+  joint.name = name, joint.parent = parent, joint.offset = offset;
+  joint.channels = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+  out.skeleton.joints.push_back(joint);
+  out.skeleton.end_sites.push_back({m.joint_count(), offset});
+  const int J = m.joint_count(), F = m.frame_count();
+  out.rotations.reserve(static_cast<size_t>(F) * (J + 1));
+  out.translations.reserve(out.rotations.capacity());
+  for (int f = 0; f < F; ++f) {
+    for (int j = 0; j < J; ++j) out.rotations.push_back(m.rotation(f, j)), out.translations.push_back(m.translation(f, j));
+    out.rotations.push_back(quat_identity()), out.translations.push_back(offset);
+  }
+  return out;
+}
+
 }  // namespace puppetry::motion

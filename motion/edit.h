@@ -42,6 +42,10 @@ Motion reverse(const Motion& motion);
 // gain position channels if the fold makes them move), so kept joints keep their world poses.
 // A joint left without children gets an end site where its first removed child was.
 Motion remove_joints(const Motion& motion, const std::vector<std::string>& names);
+// A leaf joint `name` appended under `parent`, at rest offset `offset` with an end site as far
+// again beyond it, unturned in every frame: a dummy joint, giving a skeleton an effector another
+// species has (a human's "tail"). Appended last, so every other joint keeps its index.
+Motion add_leaf_joint(const Motion& motion, const std::string& name, int parent, const Vec3& offset);
 // Scales every length (offsets, end sites, translations) by `factor`.
 Motion rescale(const Motion& motion, double factor);
 // Change of basis: every world point p becomes R p (offsets, translations and rotations rotated).

@@ -343,8 +343,8 @@ class TransferTrainer {
   }
 
   void add_windows(const PairedClip& pair, std::vector<WindowData>& out, bool every_window) {
-    const ClipFeatures s = clip_features(pair.source, source_.ae->joints, source_.ae->spec.heading);
-    const ClipFeatures t = clip_features(pair.target, target_.ae->joints, target_.ae->spec.heading);
+    const ClipFeatures s = clip_features(with_dummies(*source_.ae, pair.source), source_.ae->joints, source_.ae->spec.heading);
+    const ClipFeatures t = clip_features(with_dummies(*target_.ae, pair.target), target_.ae->joints, target_.ae->spec.heading);
     const torch::Tensor cond = frame_condition(pair.source, source_.body.roles, source_.body.leg_length_m);
     const torch::Tensor sc = contact_of(source_, pair.source), tc = contact_of(target_, pair.target);
     const int F = std::min(s.frames(), t.frames()), n = model_.spec.frames_per_latent;

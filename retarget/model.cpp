@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "motion/bvh.h"
+#include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "retarget/tensor_file.h"
@@ -23,6 +24,7 @@ json spec_json(const ModelSpec& s) {
   j["skeleton_bvh"] = motion::format_bvh(motion::rest_motion(s.skeleton, 1, 1.0 / s.fps));
   j["primal"] = s.primal;
   j["dropped"] = s.dropped;
+  j["dummies"] = s.dummies;
   j["neighbour_distance"] = s.neighbour_distance;
   json references = json::array();
   for (const motion::Quat& r : s.heading.reference) references.push_back({r.w, r.x, r.y, r.z});
@@ -41,6 +43,7 @@ ModelSpec spec_from_json(const json& j, const std::string& path) {
   s.skeleton = motion::parse_bvh(j.at("skeleton_bvh").get<std::string>(), path + " (skeleton)").skeleton;
   s.primal = j.at("primal").get<std::vector<std::string>>();
   s.dropped = j.at("dropped").get<std::vector<std::string>>();
+  s.dummies = j.value("dummies", std::vector<std::string>{});
   s.neighbour_distance = j.at("neighbour_distance").get<int>();
   s.heading.axis = j.at("heading").at("axis").get<int>();
   if (s.heading.axis < 0 || s.heading.axis > 2) throw motion::Error(path + ": bad heading axis in the model header");
@@ -101,6 +104,9 @@ AeModel make_model(const ModelSpec& spec) {
   PoolingOptions options;
   options.neighbour_distance = spec.neighbour_distance;
   for (const std::string& name : spec.dropped) options.dropped.push_back(joint_named(spec.skeleton, name, "dropped"));
+  for (const std::string& name : spec.dummies)
+    if (spec.skeleton.joints[joint_named(spec.skeleton, name, "dummy")].parent != 0)
+      throw motion::Error("autoencoder: dummy joint '" + name + "' must hang from the root");
   std::vector<int> primal;
   for (const std::string& name : spec.primal) primal.push_back(joint_named(spec.skeleton, name, "primal"));
   m.plan = pooling_plan(parents_of(spec.skeleton), primal, options);
@@ -157,6 +163,23 @@ void check_fits(const AeModel& model, const motion::Motion& motion, const std::s
       throw motion::Error(source + ": joint " + std::to_string(j) + " is '" + b.joints[j].name + "' where " + who +
                           " has '" + a.joints[j].name + "': another skeleton");
   }
+}
+
+motion::Motion with_dummies(const AeModel& model, const motion::Motion& motion) {
+  const motion::Skeleton& s = model.spec.skeleton;
+  motion::Motion m = motion;
+  for (const std::string& name : model.spec.dummies) {
+    if (m.skeleton.find(name) >= 0) continue;
+    const motion::Joint& dummy = s.joints[s.find(name)];
+    const int parent = m.skeleton.find(s.joints[dummy.parent].name);
+    if (parent < 0) return motion;  // another skeleton: check_fits says how
+    m = motion::add_leaf_joint(m, name, parent, dummy.offset);
+  }
+  return m;
+}
+
+motion::Motion without_dummies(const AeModel& model, const motion::Motion& motion) {
+  return model.spec.dummies.empty() ? motion : motion::remove_joints(motion, model.spec.dummies);
 }
 
 }  // namespace puppetry::retarget

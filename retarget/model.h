@@ -18,6 +18,8 @@ struct ModelSpec {
   motion::Skeleton skeleton;            // names, parents and channels define the species; offsets are the reference's
   std::vector<std::string> primal;      // the end effectors kept to the last level
   std::vector<std::string> dropped;     // joints dropped before pooling (with their subtrees)
+  std::vector<std::string> dummies;     // leaf joints under the root the species' clips lack, added to
+                                        // every input (unturned) and removed from every output
   int neighbour_distance = 2;
   HeadingFrame heading;                 // how the root's heading is read (heading_frame_of the reference)
   NetworkConfig network;
@@ -66,5 +68,10 @@ AeModel load_model(const std::string& path, CheckpointState* checkpoint = nullpt
 // Throws motion::Error unless `motion` has the model's skeleton (joint names and parents), naming
 // `source` and the first difference.
 void check_fits(const AeModel& model, const motion::Motion& motion, const std::string& source);
+
+// `motion` (on the species' skeleton) with the model's dummy joints added, where it lacks them;
+// and a decoded motion without them. Both return the motion as it is for a model without dummies.
+motion::Motion with_dummies(const AeModel& model, const motion::Motion& motion);
+motion::Motion without_dummies(const AeModel& model, const motion::Motion& motion);
 
 }  // namespace puppetry::retarget

@@ -25,7 +25,7 @@ motion::Motion onto_species(const motion::Motion& source, const transfer::Body& 
                             const transfer::RetargetOptions& o) {
   bool fits = std::abs(sb.leg_length_m / species.leg_length_m - 1) < 0.01;
   try {
-    check_fits(ae, source, "source");
+    check_fits(ae, with_dummies(ae, source), "source");
   } catch (const motion::Error&) {
     fits = false;
   }
@@ -74,7 +74,7 @@ transfer::RetargetResult retarget_neural(const motion::Motion& source, const tra
   motion::Motion paced = onto_species(source, sb, models.source, species, o);
   paced.frame_time_s *= std::sqrt(tb.leg_length_m / species.leg_length_m);
   paced = motion::resample(paced, models.source.spec.fps);
-  const ClipFeatures clip = clip_features(paced, models.source.joints, models.source.spec.heading);
+  const ClipFeatures clip = clip_features(with_dummies(models.source, paced), models.source.joints, models.source.spec.heading);
   const torch::Tensor condition = frame_condition(paced, species.roles, species.leg_length_m);
   const ClipFeatures rest = clip_features(motion::rest_motion(models.target.spec.skeleton, 2, paced.frame_time_s), models.target.joints,
                                           models.target.spec.heading);
@@ -92,7 +92,7 @@ transfer::RetargetResult retarget_neural(const motion::Motion& source, const tra
         return to.net->denormalise(to.net->decode(mapped, bones));
       });
   lock.unlock();
-  motion::Motion out = motion_from_features(to.spec.skeleton, to.joints, decoded, motion::Vec3::Zero(), 0, paced.frame_time_s);
+  motion::Motion out = without_dummies(to, motion_from_features(to.spec.skeleton, to.joints, decoded, motion::Vec3::Zero(), 0, paced.frame_time_s));
   const double source_facing_rad = transfer::heading_yaw_rad(paced, species.roles, motion::forward_kinematics(paced)).front();
   if (o.neural_root == "source") {
     // The root travels as the source does, scaled by dynamic similarity (lengths by the leg ratio,
@@ -109,7 +109,7 @@ transfer::RetargetResult retarget_neural(const motion::Motion& source, const tra
       const motion::Vec3 step = scale * motion::rotate(between, motion::Vec3(src[sg][f], 0, src[sg + 2][f]));
       dst[g][f] = static_cast<float>(step.x()), dst[g + 2][f] = static_cast<float>(step.z()), dst[g + 3][f] = src[sg + 3][f];
     }
-    out = motion_from_features(to.spec.skeleton, to.joints, features, motion::Vec3::Zero(), 0, paced.frame_time_s);
+    out = without_dummies(to, motion_from_features(to.spec.skeleton, to.joints, features, motion::Vec3::Zero(), 0, paced.frame_time_s));
   }
   // Rigs read their heading off different root axes: the output is turned to face where the
   // source faces at its first frame (read off both bodies' sides), and starts where it starts.

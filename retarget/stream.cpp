@@ -38,7 +38,7 @@ motion::Motion between(const motion::Motion& a, const motion::Motion& b, double 
 StreamRetargeter::StreamRetargeter(const NeuralModels& models, const motion::Skeleton& source_skeleton, double source_frame_time_s,
                                    const transfer::RetargetOptions& options)
     : models_(models), options_(options) {
-  check_fits(models.source, motion::rest_motion(source_skeleton, 1, source_frame_time_s),
+  check_fits(models.source, with_dummies(models.source, motion::rest_motion(source_skeleton, 1, source_frame_time_s)),
              "stream (streaming takes the species' own skeleton: retarget a clip onto it first)");
   if (!(source_frame_time_s > 0)) throw motion::Error("stream: the frame time must be positive");
   species_ = transfer::load_body(models.map.spec.source_creature);
@@ -52,7 +52,7 @@ StreamRetargeter::StreamRetargeter(const NeuralModels& models, const motion::Ske
 }
 
 std::vector<motion::Motion> StreamRetargeter::push(const motion::Motion& frame) {
-  if (frame.frame_count() != 1 || frame.joint_count() != models_.source.spec.skeleton.joint_count())
+  if (frame.frame_count() != 1 || frame.joint_count() + static_cast<int>(models_.source.spec.dummies.size()) != models_.source.spec.skeleton.joint_count())
     throw motion::Error("stream: a frame of another skeleton");
   std::vector<motion::Motion> out;
   const double dt = 1.0 / models_.source.spec.fps;
@@ -97,7 +97,7 @@ void StreamRetargeter::add_paced(motion::Motion frame, std::vector<motion::Motio
 void StreamRetargeter::run_window(std::vector<motion::Motion>& out) {
   const AeModel &from = models_.source, &to = models_.target;
   const motion::Motion clip = concatenated(buffer_);
-  const ClipFeatures f = clip_features(clip, from.joints, from.spec.heading);
+  const ClipFeatures f = clip_features(with_dummies(from, clip), from.joints, from.spec.heading);
   const torch::Tensor condition = latent_condition(frame_condition(clip, species_.roles, species_.leg_length_m), hop_);
   const ClipFeatures rest = clip_features(motion::rest_motion(to.spec.skeleton, 2, clip.frame_time_s), to.joints, to.spec.heading);
   torch::Tensor decoded;
@@ -112,7 +112,7 @@ void StreamRetargeter::run_window(std::vector<motion::Motion>& out) {
   const int64_t g = static_cast<int64_t>(to.joints.size()) * kDualQuatChannels, sg = static_cast<int64_t>(from.joints.size()) * kDualQuatChannels;
   const int64_t first = window_ - hop_ - lookahead_;
   if (!started_) {
-    const motion::Motion probe = motion_from_features(to.spec.skeleton, to.joints, decoded, motion::Vec3::Zero(), 0, clip.frame_time_s);
+    const motion::Motion probe = without_dummies(to, motion_from_features(to.spec.skeleton, to.joints, decoded, motion::Vec3::Zero(), 0, clip.frame_time_s));
     const double source_facing = transfer::heading_yaw_rad(clip, species_.roles, motion::forward_kinematics(clip)).front();
     const double target_offset = transfer::heading_yaw_rad(probe, target_.roles, motion::forward_kinematics(probe)).front();
     offset_rad_ = target_offset - (source_facing - f.start_yaw_rad);
@@ -142,7 +142,7 @@ void StreamRetargeter::run_window(std::vector<motion::Motion>& out) {
 
 motion::Motion StreamRetargeter::emit(const torch::Tensor& column) {
   const AeModel& to = models_.target;
-  motion::Motion m = motion_from_features(to.spec.skeleton, to.joints, column, at_, yaw_rad_, frame_time_s());
+  motion::Motion m = without_dummies(to, motion_from_features(to.spec.skeleton, to.joints, column, at_, yaw_rad_, frame_time_s()));
   auto c = column.accessor<float, 2>();
   const int64_t g = static_cast<int64_t>(to.joints.size()) * kDualQuatChannels;
   at_ += motion::rotate(transfer::yaw_quat(yaw_rad_), motion::Vec3(c[g][0], 0, c[g + 2][0]));

@@ -36,6 +36,17 @@ for method in ${methods//,/ }; do
       --target-model "$models/dog-notail.pmodel" --minutes $((2 * transfer_minutes)) 2>> "$models/transfer.log"
     continue
   fi
+  if [ "$method" = sls-dummy ]; then
+    # The other way to one latent size: a human autoencoder with a dummy tail, beside the whole dog.
+    if [ ! -f "$models/human-tail.pmodel" ]; then
+      [ -d "$models/data/human" ] || "$here/procedural_set.sh" "$bin/puppetry" human "$models/data/human"
+      "$bin/puppetry" train-ae --data "$models/data/human" --out "$models/human-tail.pmodel" --species human --minutes "$ae_minutes" \
+        --up y --unit m --dummy Tail --threads 1 > "$models/human-tail.train.log" 2>&1
+    fi
+    [ -f "$models/sls-dummy/human-dog.map" ] || "$bin/puppetry" train-transfer --models "$models" --from human --to dog --method sls-dummy \
+      --source-model "$models/human-tail.pmodel" --minutes $((2 * transfer_minutes)) 2>> "$models/transfer.log"
+    continue
+  fi
   for pair in ${pairs//,/ }; do
     from=${pair%-*} to=${pair#*-}
     [ -f "$models/$method/$from-$to.map" ] && continue

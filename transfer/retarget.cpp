@@ -28,7 +28,7 @@ std::vector<std::string> method_names() {
 }
 
 const std::vector<std::string>& neural_method_names() {
-  static const std::vector<std::string> names = {"lst", "sls", "fnn", "lst-unaligned", "lst-nocontext", "lst-latent", "lst-nophase"};
+  static const std::vector<std::string> names = {"lst", "sls", "sls-dummy", "fnn", "lst-unaligned", "lst-nocontext", "lst-latent", "lst-nophase"};
   return names;
 }
 

@@ -109,6 +109,29 @@ TEST(Edit, RemoveJointsKeepsKeptJointsWorldPoses) {
   EXPECT_THROW(remove_joints(m, {"NoSuchJoint"}), Error);
 }
 
+TEST(Edit, AddLeafJointHangsAnUnturnedBoneAndRemovesAgain) {
+  const Motion m = puppetry::test::human_walk(1);
+  const Vec3 offset(0, 0, -0.1);
+  const Motion t = add_leaf_joint(m, "Tail", 0, offset);
+  ASSERT_EQ(t.joint_count(), m.joint_count() + 1);
+  EXPECT_EQ(t.skeleton.joints.back().name, "Tail");
+  EXPECT_GE(t.skeleton.end_site_of(t.joint_count() - 1), 0);  // a leaf, so BVH can write it
+  const Poses a = forward_kinematics(m), b = forward_kinematics(t);
+  double worst = 0, tail = 0;
+  for (int f = 0; f < m.frame_count(); ++f) {
+    for (int j = 0; j < m.joint_count(); ++j) worst = std::max(worst, (a.position(f, j) - b.position(f, j)).norm());
+    const Vec3 want = a.position(f, 0) + rotate(m.rotation(f, 0), offset);  // it turns with the root, as a tail would
+    tail = std::max(tail, (b.position(f, t.joint_count() - 1) - want).norm());
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(tail, 1e-12);
+  const Motion back = parse_bvh(format_bvh(t));
+  EXPECT_EQ(back.skeleton.joints.back().name, "Tail");
+  EXPECT_LT(worst_point_error(forward_kinematics(remove_joints(t, {"Tail"})), a), 1e-9);
+  EXPECT_THROW(add_leaf_joint(m, "Hips", 0, offset), Error);
+  EXPECT_THROW(add_leaf_joint(m, "Tail", m.joint_count(), offset), Error);
+}
+
 TEST(Edit, RescaleAndChangeBasisTransformEveryPoint) {
   const Motion m = puppetry::test::human_walk();
   const Poses a = forward_kinematics(m);

@@ -139,6 +139,29 @@ TEST(Autoencoder, RefusesImpossibleConfigurations) {
   EXPECT_THROW(retarget::make_model(spec), motion::Error);
 }
 
+TEST(Autoencoder, DummyJointsAreAddedToEveryInputAndTakenFromEveryOutput) {
+  const motion::Motion trot = dog_gait("trot", 2);
+  const motion::Motion reference = motion::add_leaf_joint(trot, "Stub", 0, motion::Vec3(0, 0, -0.05));
+  retarget::ModelSpec spec = tiny_spec(reference);
+  spec.dummies = {"Stub"};
+  spec.primal.push_back("Stub");
+  torch::manual_seed(1);
+  const retarget::AeModel m = retarget::make_model(spec);
+  EXPECT_EQ(m.plan.joint_counts().back(), 8);  // the dog's seven and the stub
+  // A clip without the dummy is taken, and has it once prepared; a decoded one loses it again.
+  const motion::Motion prepared = retarget::prepare_clip(m, trot, "trot");
+  EXPECT_EQ(prepared.joint_count(), trot.joint_count() + 1);
+  EXPECT_EQ(retarget::without_dummies(m, prepared).joint_count(), trot.joint_count());
+  EXPECT_EQ(retarget::with_dummies(m, prepared).joint_count(), prepared.joint_count());
+  // Saved and loaded, the model still knows its dummy.
+  const std::string path = temp_path("dummy.pmodel");
+  retarget::save_model(path, m);
+  EXPECT_EQ(retarget::load_model(path).spec.dummies, spec.dummies);
+  fs::remove(path);
+  spec.dummies = {"LeftHand"};  // not under the root
+  EXPECT_THROW(retarget::make_model(spec), motion::Error);
+}
+
 class ModelFile : public ::testing::Test {
  protected:
   void SetUp() override {
