@@ -28,12 +28,12 @@ echo "== the dog's autoencoder: 5 minutes of training on MANN (split by file), i
 # The network's output before the root and end effectors are pinned to the input: its paws float.
 "$puppetry" reconstruct --no-ik --model "$out/mann_dog.pmodel" "$data/mann-dog/bvh/D1_047z_KAN01_004.bvh" -o "$out/mann_dog_network.bvh"
 "$puppetry" strip "$out/mann_dog_network.bvh" -o "$out/mann_dog_network.svg"
-echo "== the neural models at full size (out/models-full: 8 min per autoencoder, 3 min per transfer, 6 for the shared space; about 50 min)"
+echo "== the neural models at full size (out/models-full: 8 min per autoencoder, 3 min per transfer, 6 for each shared space; about 65 min)"
 models="$top/out/models-full"
-"$top/scripts/train_models.sh" "$top/build/app" "$models" 8 3 lst,sls,fnn human-dog,dog-human
+"$top/scripts/train_models.sh" "$top/build/app" "$models" 8 3 lst,sls,sls-dummy,fnn human-dog,dog-human
 "$top/scripts/train_models.sh" "$top/build/app" "$models" 8 3 lst human-hexapod
 "$top/scripts/train_models.sh" "$top/build/app" "$models" 8 3 lst-unaligned,lst-nocontext,lst-latent,lst-nophase human-dog
 echo "== the yardstick over every method, with its tracking rollouts (survival): $out/eval_sim/index.html"
 "$puppetry" eval-retarget --data "$data" --sim --models "$models" \
-  --methods kinematic,gait,lst,sls,fnn,lst-unaligned,lst-nocontext,lst-latent,lst-nophase -o "$out/eval_sim"
+  --methods kinematic,gait,lst,sls,sls-dummy,fnn,lst-unaligned,lst-nocontext,lst-latent,lst-nophase -o "$out/eval_sim"
 echo "tour outputs in $out (open the .svg strips and the .html reports in a browser)" >&2
