@@ -74,9 +74,13 @@ double hip_height_m(const motion::Skeleton& standing, const motion::Roles& roles
   return feet.empty() ? 0 : sum / feet.size();
 }
 
-double clip_hip_height_m(const motion::Motion& m, const motion::Roles& roles) {
+namespace {
+
+constexpr double kNeverStandsRatio = 0.7, kStandingRatio = 0.9;
+
+// The mean height of the limbs' bases above the clip's floor, 90th percentile over its frames.
+double high_hip_height_m(const motion::Motion& m, const motion::Roles& roles) {
   const std::vector<int> feet = roles.feet();
-  if (feet.empty() || m.frame_count() == 0) return hip_height_m(m.skeleton, roles);
   std::vector<int> bases;
   for (int foot : feet) bases.push_back(limb_base(m.skeleton, foot));
   const motion::Poses poses = motion::forward_kinematics(m);
@@ -87,7 +91,20 @@ double clip_hip_height_m(const motion::Motion& m, const motion::Roles& roles) {
     for (int b : bases) sum += poses.position(f, b).y() - floor;
     heights[f] = sum / bases.size();
   }
-  return std::max(hip_height_m(m.skeleton, roles), motion::percentile(heights, 0.9));
+  return motion::percentile(heights, 0.9);
+}
+
+}  // namespace
+
+double never_standing_deficit_m(const motion::Motion& m, const motion::Roles& roles) {
+  if (roles.feet().empty() || m.frame_count() == 0) return 0;
+  const double leg_m = motion::leg_length(m.skeleton, roles), high_m = high_hip_height_m(m, roles);
+  return leg_m > 0 && high_m < kNeverStandsRatio * leg_m ? kStandingRatio * leg_m - high_m : 0;
+}
+
+double clip_hip_height_m(const motion::Motion& m, const motion::Roles& roles) {
+  if (roles.feet().empty() || m.frame_count() == 0) return hip_height_m(m.skeleton, roles);
+  return std::max(hip_height_m(m.skeleton, roles), high_hip_height_m(m, roles) + never_standing_deficit_m(m, roles));
 }
 
 Body body_of_standing(const motion::Motion& standing, const motion::Roles& roles, const std::string& name) {

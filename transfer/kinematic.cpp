@@ -84,15 +84,16 @@ Paced pace_source(const motion::Motion& source, const Body& sb, const Correspond
 }
 
 // The target turned chain by chain and carried along the scaled root path.
-motion::Motion turn_chains(const Paced& p, const Body& tb, const std::vector<int>& driver, const std::vector<motion::Quat>& turns,
-                           double length_scale) {
+motion::Motion turn_chains(const Paced& p, const Body& sb, const Body& tb, const std::vector<int>& driver,
+                           const std::vector<motion::Quat>& turns, double length_scale) {
   const int F = p.frames, SJ = p.poses.joints, TJ = tb.skeleton.joint_count();
   motion::Motion out = motion::rest_motion(tb.skeleton, F, p.dt);
   const std::vector<motion::Vec3> rest = tb.skeleton.rest_positions();
   std::vector<double> root_heights(F);
   for (int f = 0; f < F; ++f) root_heights[f] = p.poses.position(f, 0).y();
-  // The source's standing root height: high in the clip, so a stride's dips and a crouch come through.
-  const double root_ref_m = motion::percentile(root_heights, 0.9);
+  // The source's standing root height: high in the clip, so a stride's dips and a crouch come through;
+  // above that by as much as its hips are below a standing leg's, if it never stands (a sit stays a sit).
+  const double root_ref_m = motion::percentile(root_heights, 0.9) + never_standing_deficit_m(p.motion, sb.roles);
   std::vector<motion::Quat> global(TJ);
   for (int f = 0; f < F; ++f) {
     for (int j = 0; j < TJ; ++j) {
@@ -245,7 +246,7 @@ RetargetResult retarget_kinematic(const motion::Motion& source, const Body& sb, 
   for (int d : driver)
     if (d >= 0) used[d] = true;
   const std::vector<motion::Quat> turns = turns_about_mean(p.poses, p.heading, used);
-  motion::Motion out = turn_chains(p, tb, driver, turns, sum.length_scale);
+  motion::Motion out = turn_chains(p, sb, tb, driver, turns, sum.length_scale);
   FootGoals goals = foot_goals(p, sb, tb, c, o, out, &sum);
   const int release = std::max(1, static_cast<int>(std::lround(0.12 / p.dt)));
   lock_stances(goals, release);

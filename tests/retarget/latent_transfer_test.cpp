@@ -67,7 +67,9 @@ TEST(TransferPairs, InStepThePairsShareTheirFramesAndStrideRateOtherwiseNot) {
   retarget::ProceduralPairOptions apart = few_pairs();
   apart.aligned = false;
   for (const retarget::PairedClip& p : retarget::procedural_pairs(human, dog, apart)) {
-    if (p.name.rfind("walk_fr0.20", 0) == 0) EXPECT_LT(stride_hz(p.source) / stride_hz(p.target), 0.8) << "the thesis's pairs: each at its own pace";
+    if (p.name.rfind("walk_fr0.20", 0) == 0) {
+      EXPECT_LT(stride_hz(p.source) / stride_hz(p.target), 0.8) << "the thesis's pairs: each at its own pace";
+    }
   }
   apart.seconds = 0.5;
   EXPECT_THROW(retarget::procedural_pairs(human, dog, apart), motion::Error);

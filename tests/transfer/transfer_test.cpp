@@ -145,6 +145,23 @@ TEST(TransferKinematic, AHumanWalkBecomesADogWalkWithPlantedFeet) {
               metrics::path_speed_m_s(src.motion) * r.summary.length_scale, 0.05 * metrics::path_speed_m_s(src.motion));
 }
 
+TEST(TransferKinematic, AClipThatNeverStandsStaysLowAndScalesByAStandingLeg) {
+  // A human sitting on the floor all through (the built-in sit's last half), read as a file of its own
+  // rig: no frame shows it standing.
+  const motion::Motion sit = builtin_clip("human", "sit", 8);
+  const transfer::Source src = transfer::prepare_source(motion::crop(sit, sit.frame_count() / 2, sit.frame_count()), "sit.bvh");
+  const transfer::Body human = transfer::load_body("human"), dog = transfer::load_body("dog");
+  // Scaled by a standing leg, not by its sitting hips (half as high).
+  EXPECT_NEAR(src.body.leg_length_m, human.leg_length_m, 0.1 * human.leg_length_m);
+  const transfer::RetargetResult r = transfer::retarget(src.motion, src.body, dog, transfer::correspond(src.body, dog), {});
+  double hips_m = 0;
+  for (int f = 0; f < r.motion.frame_count(); ++f) hips_m += r.motion.root_position(f).y() / r.motion.frame_count();
+  EXPECT_LT(hips_m, 0.8 * dog.skeleton.rest_positions()[0].y()) << "the dog sits, not stands";
+  // A clip that stands somewhere is scaled by it as before.
+  const transfer::Source walk = transfer::prepare_source(builtin_clip("human", "walk", 4), "walk.bvh");
+  EXPECT_DOUBLE_EQ(transfer::never_standing_deficit_m(walk.motion, walk.body.roles), 0);
+}
+
 TEST(TransferGait, SpansFollowTheSourceAndTheGeneratorKeepsItsTiming) {
   const transfer::Source src = transfer::prepare_source(builtin_clip("dog", "trot", 5), "builtin:dog-trot", "", "dog");
   const std::vector<transfer::GaitSpan> spans = transfer::gait_spans(src.motion, src.body);
