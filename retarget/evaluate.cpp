@@ -21,8 +21,8 @@ std::vector<int> end_effectors(const AeModel& model) {
 }  // namespace
 
 motion::Motion prepare_clip(const AeModel& model, const motion::Motion& canonical, const std::string& source) {
+  check_fits(model, canonical, source);
   motion::Motion m = with_dummies(model, canonical);
-  check_fits(model, m, source);
   const int jump = motion::leading_jump_frames(m);
   if (jump > 0 && jump < m.frame_count()) m = motion::crop(m, jump, m.frame_count());
   if (std::abs(m.fps() - model.spec.fps) > 1e-6) m = motion::resample(m, model.spec.fps);

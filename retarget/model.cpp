@@ -155,30 +155,29 @@ void check_fits(const AeModel& model, const motion::Motion& motion, const std::s
   const motion::Skeleton& a = model.spec.skeleton;
   const motion::Skeleton& b = motion.skeleton;
   const std::string who = "the " + model.spec.species + " model";
-  if (a.joint_count() != b.joint_count())
+  // The dummies are the skeleton's last joints: a clip of the species may come without them.
+  const int without = a.joint_count() - static_cast<int>(model.spec.dummies.size());
+  if (b.joint_count() != a.joint_count() && b.joint_count() != without)
     throw motion::Error(source + ": " + std::to_string(b.joint_count()) + " joints, but " + who + " has " +
-                        std::to_string(a.joint_count()) + " (" + a.joints[0].name + " …): another skeleton");
-  for (int j = 0; j < a.joint_count(); ++j) {
+                        std::to_string(without) + " (" + a.joints[0].name + " …): another skeleton");
+  for (int j = 0; j < b.joint_count(); ++j) {
     if (a.joints[j].name != b.joints[j].name || a.joints[j].parent != b.joints[j].parent)
       throw motion::Error(source + ": joint " + std::to_string(j) + " is '" + b.joints[j].name + "' where " + who +
                           " has '" + a.joints[j].name + "': another skeleton");
   }
 }
 
-motion::Motion with_dummies(const AeModel& model, const motion::Motion& motion) {
+motion::Motion with_dummies(const AeModel& model, motion::Motion motion) {
   const motion::Skeleton& s = model.spec.skeleton;
-  motion::Motion m = motion;
   for (const std::string& name : model.spec.dummies) {
-    if (m.skeleton.find(name) >= 0) continue;
+    if (motion.skeleton.find(name) >= 0) continue;
     const motion::Joint& dummy = s.joints[s.find(name)];
-    const int parent = m.skeleton.find(s.joints[dummy.parent].name);
-    if (parent < 0) return motion;  // another skeleton: check_fits says how
-    m = motion::add_leaf_joint(m, name, parent, dummy.offset);
+    motion = motion::add_leaf_joint(motion, name, dummy.parent, dummy.offset);
   }
-  return m;
+  return motion;
 }
 
-motion::Motion without_dummies(const AeModel& model, const motion::Motion& motion) {
+motion::Motion without_dummies(const AeModel& model, motion::Motion motion) {
   return model.spec.dummies.empty() ? motion : motion::remove_joints(motion, model.spec.dummies);
 }
 

@@ -65,13 +65,13 @@ void save_model(const std::string& path, const AeModel& model, const CheckpointS
 // (corrupted or truncated), or contents that do not fit the network they describe.
 AeModel load_model(const std::string& path, CheckpointState* checkpoint = nullptr);
 
-// Throws motion::Error unless `motion` has the model's skeleton (joint names and parents), naming
-// `source` and the first difference.
+// Throws motion::Error unless `motion` has the model's skeleton (joint names and parents), with or
+// without its dummy joints, naming `source` and the first difference.
 void check_fits(const AeModel& model, const motion::Motion& motion, const std::string& source);
 
-// `motion` (on the species' skeleton) with the model's dummy joints added, where it lacks them;
-// and a decoded motion without them. Both return the motion as it is for a model without dummies.
-motion::Motion with_dummies(const AeModel& model, const motion::Motion& motion);
-motion::Motion without_dummies(const AeModel& model, const motion::Motion& motion);
+// `motion` (one check_fits takes) with the model's dummy joints added, where it lacks them; and a
+// decoded motion without them. Both hand the motion back as it is for a model without dummies.
+motion::Motion with_dummies(const AeModel& model, motion::Motion motion);
+motion::Motion without_dummies(const AeModel& model, motion::Motion motion);
 
 }  // namespace puppetry::retarget

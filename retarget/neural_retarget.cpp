@@ -25,7 +25,7 @@ motion::Motion onto_species(const motion::Motion& source, const transfer::Body& 
                             const transfer::RetargetOptions& o) {
   bool fits = std::abs(sb.leg_length_m / species.leg_length_m - 1) < 0.01;
   try {
-    check_fits(ae, with_dummies(ae, source), "source");
+    check_fits(ae, source, "source");
   } catch (const motion::Error&) {
     fits = false;
   }

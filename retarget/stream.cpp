@@ -38,7 +38,7 @@ motion::Motion between(const motion::Motion& a, const motion::Motion& b, double 
 StreamRetargeter::StreamRetargeter(const NeuralModels& models, const motion::Skeleton& source_skeleton, double source_frame_time_s,
                                    const transfer::RetargetOptions& options)
     : models_(models), options_(options) {
-  check_fits(models.source, with_dummies(models.source, motion::rest_motion(source_skeleton, 1, source_frame_time_s)),
+  check_fits(models.source, motion::rest_motion(source_skeleton, 1, source_frame_time_s),
              "stream (streaming takes the species' own skeleton: retarget a clip onto it first)");
   if (!(source_frame_time_s > 0)) throw motion::Error("stream: the frame time must be positive");
   species_ = transfer::load_body(models.map.spec.source_creature);
@@ -49,6 +49,10 @@ StreamRetargeter::StreamRetargeter(const NeuralModels& models, const motion::Ske
   window_ = models.target.spec.window_frames, hop_ = models.map.spec.frames_per_latent, lookahead_ = hop_;
   down_since_.assign(target_.roles.feet().size(), -1);
   held_.assign(target_.roles.feet().size(), motion::Vec3::Zero());
+  const AeModel& to = models.target;
+  torch::InferenceMode inference;
+  target_bones_ = to.net->normalise_offsets(
+      clip_features(motion::rest_motion(to.spec.skeleton, 2, frame_time_s()), to.joints, to.spec.heading).offsets.unsqueeze(0));
 }
 
 std::vector<motion::Motion> StreamRetargeter::push(const motion::Motion& frame) {
@@ -99,14 +103,13 @@ void StreamRetargeter::run_window(std::vector<motion::Motion>& out) {
   const motion::Motion clip = concatenated(buffer_);
   const ClipFeatures f = clip_features(with_dummies(from, clip), from.joints, from.spec.heading);
   const torch::Tensor condition = latent_condition(frame_condition(clip, species_.roles, species_.leg_length_m), hop_);
-  const ClipFeatures rest = clip_features(motion::rest_motion(to.spec.skeleton, 2, clip.frame_time_s), to.joints, to.spec.heading);
   torch::Tensor decoded;
   {
     torch::InferenceMode inference;
     const std::lock_guard<std::mutex> lock(*models_.network_mutex);
     const torch::Tensor latent = from.net->encode(from.net->primal_of(from.net->normalise(f.features.unsqueeze(0))));
     const torch::Tensor mapped = models_.map.spec.shared ? latent : models_.map.net->forward(latent, condition.unsqueeze(0));
-    decoded = to.net->denormalise(to.net->decode(mapped, to.net->normalise_offsets(rest.offsets.unsqueeze(0))))[0];
+    decoded = to.net->denormalise(to.net->decode(mapped, target_bones_))[0];
   }
   // The root travels as the source does, scaled; each species reads its heading off its own axis.
   const int64_t g = static_cast<int64_t>(to.joints.size()) * kDualQuatChannels, sg = static_cast<int64_t>(from.joints.size()) * kDualQuatChannels;

@@ -38,6 +38,7 @@ class StreamRetargeter {
   motion::Motion previous_input_;
   std::deque<motion::Motion> buffer_;  // the last window's paced frames (1-frame motions)
   torch::Tensor settled_;              // the previous window's decode of the frames the next one emits
+  torch::Tensor target_bones_;         // the target's rest offsets, normalised: the decoder's static input
   bool started_ = false;
   motion::Vec3 at_ = motion::Vec3::Zero();
   double yaw_rad_ = 0;

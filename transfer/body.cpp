@@ -79,11 +79,10 @@ namespace {
 constexpr double kNeverStandsRatio = 0.7, kStandingRatio = 0.9;
 
 // The mean height of the limbs' bases above the clip's floor, 90th percentile over its frames.
-double high_hip_height_m(const motion::Motion& m, const motion::Roles& roles) {
+double high_hip_height_m(const motion::Motion& m, const motion::Roles& roles, const motion::Poses& poses) {
   const std::vector<int> feet = roles.feet();
   std::vector<int> bases;
   for (int foot : feet) bases.push_back(limb_base(m.skeleton, foot));
-  const motion::Poses poses = motion::forward_kinematics(m);
   const double floor = motion::floor_height(poses);
   std::vector<double> heights(m.frame_count());
   for (int f = 0; f < m.frame_count(); ++f) {
@@ -94,17 +93,22 @@ double high_hip_height_m(const motion::Motion& m, const motion::Roles& roles) {
   return motion::percentile(heights, 0.9);
 }
 
+double deficit_m(const motion::Skeleton& skeleton, const motion::Roles& roles, double high_m) {
+  const double leg_m = motion::leg_length(skeleton, roles);
+  return leg_m > 0 && high_m < kNeverStandsRatio * leg_m ? kStandingRatio * leg_m - high_m : 0;
+}
+
 }  // namespace
 
-double never_standing_deficit_m(const motion::Motion& m, const motion::Roles& roles) {
+double never_standing_deficit_m(const motion::Motion& m, const motion::Roles& roles, const motion::Poses& poses) {
   if (roles.feet().empty() || m.frame_count() == 0) return 0;
-  const double leg_m = motion::leg_length(m.skeleton, roles), high_m = high_hip_height_m(m, roles);
-  return leg_m > 0 && high_m < kNeverStandsRatio * leg_m ? kStandingRatio * leg_m - high_m : 0;
+  return deficit_m(m.skeleton, roles, high_hip_height_m(m, roles, poses));
 }
 
 double clip_hip_height_m(const motion::Motion& m, const motion::Roles& roles) {
   if (roles.feet().empty() || m.frame_count() == 0) return hip_height_m(m.skeleton, roles);
-  return std::max(hip_height_m(m.skeleton, roles), high_hip_height_m(m, roles) + never_standing_deficit_m(m, roles));
+  const double high_m = high_hip_height_m(m, roles, motion::forward_kinematics(m));
+  return std::max(hip_height_m(m.skeleton, roles), high_m + deficit_m(m.skeleton, roles, high_m));
 }
 
 Body body_of_standing(const motion::Motion& standing, const motion::Roles& roles, const std::string& name) {

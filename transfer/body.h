@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "models/creature.h"
+#include "motion/fk.h"
 #include "motion/ik.h"
 #include "motion/motion.h"
 #include "motion/roles.h"
@@ -46,7 +47,7 @@ double clip_hip_height_m(const motion::Motion& standing, const motion::Roles& ro
 // 70 % of its legs' length) shows no standing height; standing legs hold the hips at 0.8–1.03 of their
 // length in every rig here (built-in, CMU, MANN, Mesh2Motion), so it stands at 0.9 of it. How far
 // below that such a clip's hips stay high in it; 0 for a clip that stands.
-double never_standing_deficit_m(const motion::Motion& motion, const motion::Roles& roles);
+double never_standing_deficit_m(const motion::Motion& motion, const motion::Roles& roles, const motion::Poses& poses);
 
 // A canonical clip on its standing skeleton: its frame with the most feet down (the first such)
 // becomes the zero pose, turned to face +Z, standing at the origin on the floor; the world motion

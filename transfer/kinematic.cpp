@@ -93,7 +93,7 @@ motion::Motion turn_chains(const Paced& p, const Body& sb, const Body& tb, const
   for (int f = 0; f < F; ++f) root_heights[f] = p.poses.position(f, 0).y();
   // The source's standing root height: high in the clip, so a stride's dips and a crouch come through;
   // above that by as much as its hips are below a standing leg's, if it never stands (a sit stays a sit).
-  const double root_ref_m = motion::percentile(root_heights, 0.9) + never_standing_deficit_m(p.motion, sb.roles);
+  const double root_ref_m = motion::percentile(root_heights, 0.9) + never_standing_deficit_m(p.motion, sb.roles, p.poses);
   std::vector<motion::Quat> global(TJ);
   for (int f = 0; f < F; ++f) {
     for (int j = 0; j < TJ; ++j) {

@@ -159,7 +159,7 @@ TEST(TransferKinematic, AClipThatNeverStandsStaysLowAndScalesByAStandingLeg) {
   EXPECT_LT(hips_m, 0.8 * dog.skeleton.rest_positions()[0].y()) << "the dog sits, not stands";
   // A clip that stands somewhere is scaled by it as before.
   const transfer::Source walk = transfer::prepare_source(builtin_clip("human", "walk", 4), "walk.bvh");
-  EXPECT_DOUBLE_EQ(transfer::never_standing_deficit_m(walk.motion, walk.body.roles), 0);
+  EXPECT_DOUBLE_EQ(transfer::never_standing_deficit_m(walk.motion, walk.body.roles, motion::forward_kinematics(walk.motion)), 0);
 }
 
 TEST(TransferGait, SpansFollowTheSourceAndTheGeneratorKeepsItsTiming) {
