@@ -53,9 +53,10 @@ json describe(const std::string& input, const InfoOptions& o, const RoleOverride
   j["fps"] = m.fps();
   j["duration_s"] = m.duration_s();
   j["unit"] = {{"name", unit_name(report.unit)}, {"detected", report.unit_detected}, {"reason", report.unit_reason},
-               {"meters_per_unit", report.scale_factor}};
+               {"unsure", report.unit_unsure}, {"meters_per_unit", report.scale_factor}};
   j["up_axis"] = {{"name", report.up.name()}, {"detected", report.up_detected}, {"reason", report.up_reason}};
   j["ground_offset_m"] = report.ground_offset_m;
+  j["floor"] = {{"mode", report.floor.name()}, {"detected_from_file_zero_m", report.detected_floor_m}};
   j["height_m"] = report.height_m;
   j["leg_length_m"] = leg_length(skel, roles);
   j["roles"] = json::array();

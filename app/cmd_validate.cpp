@@ -17,6 +17,7 @@
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/fk.h"
 #include "motion/roles.h"
 #include "transfer/body.h"
 #include "transfer/source.h"
@@ -34,6 +35,7 @@ struct Subject {
   models::BodySpec spec;
   std::string creature;
   double leg_m = 0;
+  motion::NormaliseReport frame;  // how the file was brought to meters, Y-up and the floor
 };
 
 // A clip with its body: the named creature's, or one derived from the clip itself, resting in
@@ -43,7 +45,11 @@ struct Subject {
 Subject subject_of(const std::string& input, const std::string& given_creature, const FrameOptions& frame, bool canonical = false,
                    bool as_source = false) {
   Subject s;
-  motion::Motion m = canonical ? motion::read_bvh(input) : load_canonical(input, frame);
+  motion::Motion m = canonical ? motion::read_bvh(input) : load_canonical(input, frame, &s.frame);
+  if (canonical) {  // Puppetry's own output, read as it is: its floor is its zero
+    s.frame.floor.mode = motion::FloorMode::File;
+    if (m.frame_count() > 0) s.frame.detected_floor_m = motion::floor_height(motion::forward_kinematics(m));
+  }
   s.dropped_frames = motion::leading_jump_frames(m);
   if (s.dropped_frames > 0) m = motion::crop(m, s.dropped_frames, m.frame_count());
   const std::string creature = given_creature.empty() ? builtin_creature(input) : given_creature;
@@ -109,6 +115,12 @@ metrics::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string&
                  a.search->backtracks, a.search->steps_per_second);
   }
   metrics::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
+  info.floor = target.frame.floor.name();
+  info.detected_floor_m = target.frame.detected_floor_m;
+  if (target.frame.unit_unsure) {
+    info.unit_doubt = target.frame.unit_reason;
+    std::fprintf(stderr, "%s: unit %s\n", input.c_str(), target.frame.unit_reason.c_str());
+  }
   if (!o.source.empty()) {
     const Subject source = subject_of(o.source, o.source_creature, o.frame, false, true);
     ao.froude_leg_m = source.leg_m;

@@ -78,7 +78,7 @@ std::string models_dir(const std::string& given);
 
 // --unit and --up, shared by the commands that normalise.
 struct FrameOptions {
-  std::string unit, up;
+  std::string unit, up, floor = "detect";
   void add_to(CLI::App& command);
   motion::NormaliseOptions normalise_options() const;  // throws motion::Error on bad values
 };
@@ -86,7 +86,8 @@ struct FrameOptions {
 // An input in the canonical frame: a file normalised (unit and up from `frame`, else detected); a
 // built-in gait as it is, since it is canonical already and detection can misjudge it (the
 // hexapod's knees stand above its body, which reads as upside down).
-motion::Motion load_canonical(const std::string& spec, const FrameOptions& frame);
+// `report` (may be null) gets what normalising found (for a built-in: its floor at the file's zero).
+motion::Motion load_canonical(const std::string& spec, const FrameOptions& frame, motion::NormaliseReport* report = nullptr);
 
 // One validation: the clip's creature (or one derived from it) and, when given, its source.
 struct ValidateRequest {

@@ -36,9 +36,13 @@ motion::Motion load_input(const std::string& spec) {
   return motion::read_bvh(spec);
 }
 
-motion::Motion load_canonical(const std::string& spec, const FrameOptions& frame) {
+motion::Motion load_canonical(const std::string& spec, const FrameOptions& frame, motion::NormaliseReport* report) {
   motion::Motion m = load_input(spec);
-  return builtin_creature(spec).empty() ? motion::normalise(m, frame.normalise_options()) : m;
+  if (!builtin_creature(spec).empty()) {
+    if (report) *report = {};
+    return m;
+  }
+  return motion::normalise(m, frame.normalise_options(), report);
 }
 
 std::string builtin_help() {
@@ -49,12 +53,16 @@ std::string builtin_help() {
 void FrameOptions::add_to(CLI::App& command) {
   command.add_option("--unit", unit, "Length unit of the file: m, cm, mm, inch, cmu (default: detected)");
   command.add_option("--up", up, "Up axis of the file: x, y, z, optionally signed (default: detected)");
+  command.add_option("--floor", floor,
+                     "Where the floor is: detect (from the clip's lowest points), file (the file's own zero: retargeted "
+                     "outputs, game-engine clips) or a height in the file's unit")->capture_default_str();
 }
 
 motion::NormaliseOptions FrameOptions::normalise_options() const {
   motion::NormaliseOptions o;
   if (!unit.empty()) o.unit = motion::parse_unit(unit);
   if (!up.empty()) o.up = motion::UpAxis::parse(up);
+  o.floor = motion::Floor::parse(floor);
   return o;
 }
 

@@ -13,6 +13,7 @@ constexpr double kG = 9.81;
 constexpr double kSlackRad = 2 * M_PI / 180;  // the Euler decomposition's rounding
 constexpr double kSupportMargin = 0.2;        // × leg length: feet have width, accelerations are filtered
 constexpr double kMinFlight_s = 0.04;         // shorter is a flicker, not a flight
+constexpr double kFloatWindow_s = 1.0;         // nothing stays in the air this long
 }  // namespace
 
 Metric joint_limits_metric(const sim::ReplayTrace& replay, const motion::Skeleton& skeleton, int half_window) {
@@ -57,6 +58,35 @@ Metric cop_support_metric(const sim::InverseDynamicsTrace& id, const sim::Replay
 }
 
 // In flight the centre of mass falls freely, so the external force the motion needs is m·‖c̈ − g‖.
+// From the whole body's lowest point, not the contact labels: the labels take each foot's ground
+// from its own lowest frames, so a clip that floats (or sinks) over part of its length reads there
+// as "not in contact", and a label-based float is blind to it. Nothing stays in the air for a whole
+// second (that is a 1.2 m jump), so the lowest point's floor over every second-long window is the
+// float, and the worst window is the metric.
+Metric float_metric(const motion::Motion& motion, const motion::Poses& poses, const models::BodySpec& spec,
+                    const sim::ReplayTrace& replay, int half_window) {
+  const int frames = motion.frame_count(), feet = static_cast<int>(spec.feet.size());
+  std::vector<double> lowest(frames, 0), series(frames, 0);
+  for (int f = 0; f < frames; ++f) {
+    double y = 1e300;
+    for (int k = 0; k < feet; ++k) y = std::min(y, replay.sole_height_m[static_cast<size_t>(f) * feet + k]);
+    for (int p = 0; p < poses.points(); ++p) y = std::min(y, poses.position(f, p).y());
+    if (replay.other_touch[f]) y = std::min(y, 0.0);  // lying: the trunk's shapes are on the floor, its joints above
+    lowest[f] = y;
+  }
+  const int reach = std::max(1, static_cast<int>(std::lround(kFloatWindow_s / 2 / motion.frame_time_s)));
+  double worst = 0;
+  for (int f = 0; f < frames; ++f) {
+    double y = 1e300;
+    for (int g = std::max(0, f - reach); g <= std::min(frames - 1, f + reach); ++g) y = std::min(y, lowest[g]);
+    series[f] = std::max(0.0, y);
+    worst = std::max(worst, series[f]);
+  }
+  Metric m = graded("float", "m", "highest the body's lowest point stays above the floor through a whole second", worst, 0.03, 0.08);
+  mark_worst(m, series, half_window);
+  return m;
+}
+
 // Flight is told by heights, not labels (labels end before a foot leaves): every foot moving, and
 // its lowest point (its joints, the one above it for the heel, its end sites) clear of its own
 // stance height, the 5th percentile, as a planted foot rolls heel to toe. A foot that stands still

@@ -13,6 +13,10 @@ Metric joint_limits_metric(const sim::ReplayTrace& replay, const motion::Skeleto
 // `cop_support`: the share of stance frames whose zero-moment point is more than 0.2·leg outside
 // the polygon of the soles near the floor.
 Metric cop_support_metric(const sim::InverseDynamicsTrace& id, const sim::ReplayTrace& replay, double leg_m, int half_window);
+// `float`: the highest the body's lowest point (soles included) stays above the floor through a
+// whole second.
+Metric float_metric(const motion::Motion& motion, const motion::Poses& poses, const models::BodySpec& spec,
+                    const sim::ReplayTrace& replay, int half_window);
 // `flight_consistency`: the median ‖c̈ − g‖ while every foot is off the floor and moving.
 Metric flight_metric(const motion::Motion& motion, const motion::Poses& poses, const models::BodySpec& spec,
                      const sim::ReplayTrace& replay, const sim::InverseDynamicsTrace& id, double leg_m, int half_window);

@@ -111,32 +111,30 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
   Metric pen = graded("penetration", "m", "95th percentile over frames of the deepest sole or joint below the floor",
                       motion::percentile(depth, 0.95), 0.03, 0.2);
   mark_worst(pen, depth, half_window);
-  // Float from the labelled stances. Slip from each foot's lowest skeleton point while it is
-  // within 2 cm of the floor: a sliding foot is not labelled in contact (it is too fast), and a
-  // rolling foot's lowest point (heel, then toe) stands still while it is the lowest.
-  std::vector<double> stance_height, slip_speed;
+  // Slip from each foot's stillest point among those within 2 cm of the floor: a sliding foot is
+  // not labelled in contact (it is too fast), and a rolling foot turns about its heel, then its
+  // toe, while the rest of it sweeps (a game rig's toe tip, far ahead of the toe, dips below the
+  // floor at toe-off and moves fast there).
+  std::vector<double> slip_speed;
   std::vector<double> slip_per_frame(a.frames, 0);
   for (int k = 0; k < a.feet; ++k) {
     const std::vector<int> points = m.skeleton.subtree_points(spec.feet[k]);
     for (int f = 1; f + 1 < a.frames; ++f) {
-      const size_t i = static_cast<size_t>(f) * a.feet + k;
-      if (labels.in_contact(k, f) && labels.in_contact(k, f - 1) && labels.in_contact(k, f + 1)) {
-        stance_height.push_back(std::max(0.0, replay.sole_height_m[i]));
+      double v = -1;
+      for (int p : points) {
+        if (poses.position(f, p).y() > 0.02 || poses.position(f - 1, p).y() > 0.02) continue;
+        const motion::Vec3 step = poses.position(f, p) - poses.position(f - 1, p);
+        const double speed = std::hypot(step.x(), step.z()) / dt;
+        v = v < 0 ? speed : std::min(v, speed);
       }
-      int low = points[0];
-      for (int p : points) low = poses.position(f, p).y() < poses.position(f, low).y() ? p : low;
-      if (poses.position(f, low).y() > 0.02 || poses.position(f - 1, low).y() > 0.02) continue;
-      const motion::Vec3 step = poses.position(f, low) - poses.position(f - 1, low);
-      const double v = std::hypot(step.x(), step.z()) / dt;
+      if (v < 0) continue;
       slip_speed.push_back(v);
       slip_per_frame[f] = std::max(slip_per_frame[f], v);
     }
   }
-  const double floating = stance_height.empty() ? 0 : motion::percentile(stance_height, 0.5);
   a.metrics.push_back(pen);
-  a.metrics.push_back(graded("float", "m", "median height of the soles above the floor while labelled in contact", floating,
-                             0.03, 0.08));
-  Metric slip = graded("foot_slip", "m/s", "median horizontal speed of each foot's lowest point while within 2 cm of the floor",
+  a.metrics.push_back(float_metric(m, poses, spec, replay, half_window));
+  Metric slip = graded("foot_slip", "m/s", "median horizontal speed of each foot's stillest point within 2 cm of the floor",
                        slip_speed.empty() ? 0 : motion::percentile(slip_speed, 0.5),
                        0.05 * speed_scale, 0.35 * speed_scale);
   mark_worst(slip, slip_per_frame, half_window);

@@ -121,6 +121,8 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
   j["creature"] = info.creature;
   if (!info.source.empty()) j["source"] = info.source;
   if (info.dropped_leading_frames > 0) j["dropped_leading_frames"] = info.dropped_leading_frames;
+  j["floor"] = {{"mode", info.floor}, {"detected_from_file_zero_m", info.detected_floor_m}};
+  if (!info.unit_doubt.empty()) j["unit_doubt"] = info.unit_doubt;
   j["verdict"] = verdict_name(a.verdict);
   j["frames"] = a.frames;
   j["seconds"] = a.frames * a.frame_time_s;
@@ -176,6 +178,8 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
                                               (info.dropped_leading_frames == 1 ? " frame" : " frames") +
                                               " dropped: a jump cuts them off from the take)"
                                         : "") +
+       "</p>\n<p>floor: " + svg_escape(info.floor) + " · the detected floor lies " + fmt(100 * info.detected_floor_m, "%+.1f") +
+       " cm from the file's own zero" + (info.unit_doubt.empty() ? "" : " · <b>unit: " + svg_escape(info.unit_doubt) + "</b>") +
        "</p>\n";
   h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
   if (a.survived_frames.size() == 2) {

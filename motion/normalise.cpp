@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "motion/edit.h"
@@ -97,6 +98,24 @@ bool looks_like_cmu(const Skeleton& skel) { return skel.find("LHipJoint") >= 0 &
 
 }  // namespace
 
+Floor Floor::parse(const std::string& text) {
+  if (text == "detect" || text.empty()) return {};
+  if (text == "file") return {FloorMode::File, 0};
+  char* end = nullptr;
+  const double h = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(h))
+    throw Error("--floor: '" + text + "' is not detect, file or a height in the file's unit");
+  return {FloorMode::Height, h};
+}
+
+std::string Floor::name() const {
+  if (mode == FloorMode::Detect) return "detect";
+  if (mode == FloorMode::File) return "file";
+  std::ostringstream s;
+  s << height;
+  return s.str();
+}
+
 UpAxis detect_up_axis(const Motion& m, std::string* reason) {
   // Legs only: hands (with ten finger tips) wave about, legs hang below the root.
   const std::vector<int> legs = limb_tips(m.skeleton, false);
@@ -105,15 +124,22 @@ UpAxis detect_up_axis(const Motion& m, std::string* reason) {
     return {};
   }
   // Up is where the root stands above its legs' tips, on average over the clip (the rest pose if empty).
+  // A leg's tip is its end site where it has one: an insect's last joint is a knee held above its
+  // body, its foot below.
+  std::vector<int> tips;
+  for (int l : legs) {
+    const int site = m.skeleton.end_site_of(l);
+    tips.push_back(site >= 0 ? m.skeleton.joint_count() + site : l);
+  }
   Vec3 above = Vec3::Zero();
   const Poses poses = forward_kinematics(m);
   if (m.frame_count() > 0) {
     for (int f = 0; f < poses.frames; ++f)
-      for (int l : legs) above += poses.position(f, 0) - poses.position(f, l);
-    above /= static_cast<double>(poses.frames * legs.size());
+      for (int t : tips) above += poses.position(f, 0) - poses.position(f, t);
+    above /= static_cast<double>(poses.frames * tips.size());
   } else {
     const std::vector<Vec3> rest = m.skeleton.rest_positions();
-    for (int l : legs) above += rest[0] - rest[l];
+    for (int t : tips) above += rest[0] - rest[t];
   }
   UpAxis up;
   above.cwiseAbs().maxCoeff(&up.axis);
@@ -139,7 +165,8 @@ UpAxis detect_up_axis(const Motion& m, std::string* reason) {
   return up;
 }
 
-LengthUnit detect_unit(const Motion& m, const UpAxis& up, std::string* reason) {
+LengthUnit detect_unit(const Motion& m, const UpAxis& up, std::string* reason, bool* unsure) {
+  if (unsure) *unsure = false;
   const Skeleton& skel = m.skeleton;
   const double h = rest_height(skel, up);
   auto say = [&](LengthUnit u, const std::string& why) {
@@ -162,9 +189,26 @@ LengthUnit detect_unit(const Motion& m, const UpAxis& up, std::string* reason) {
     const double horizontal = std::sqrt(std::max(0.0, d.squaredNorm() - vertical * vertical));
     upright = vertical > 0 && horizontal < 0.35 * vertical;
   }
+  constexpr LengthUnit kUnits[] = {LengthUnit::Centimeter, LengthUnit::Meter, LengthUnit::Inch, LengthUnit::Millimeter, LengthUnit::Cmu};
   if (upright)
-    for (LengthUnit c : {LengthUnit::Centimeter, LengthUnit::Meter, LengthUnit::Inch, LengthUnit::Millimeter, LengthUnit::Cmu})
+    for (LengthUnit c : kUnits)
       if (h * meters_per_unit(c) >= 1.0 && h * meters_per_unit(c) <= 2.3) return say(c, "upright biped, 1-2.3 m tall");
+  // No unit makes a two-legged upright body a human's size (a rig exported at twice its scale): the
+  // nearest, flagged. (Four legs with the head held high are a horse, not a doubt.)
+  if (upright && limb_tips(skel, false).size() == 2) {
+    LengthUnit best = LengthUnit::Centimeter;
+    double best_off = 1e300;
+    for (LengthUnit c : kUnits) {
+      const double tall = h * meters_per_unit(c);
+      const double off = tall < 1.0 ? std::log(1.0 / tall) : std::log(tall / 2.3);
+      if (off < best_off) best_off = off, best = c;
+    }
+    if (unsure) *unsure = true;
+    std::ostringstream why;
+    why << "UNSURE: an upright biped, but " << h * meters_per_unit(best) << " m tall in the nearest unit; give --unit "
+        << "(or rescale the file) if that is wrong";
+    return say(best, why.str());
+  }
   if (h < 10) return say(LengthUnit::Meter, "under 10 units");
   if (h < 1000) return say(LengthUnit::Centimeter, "10 to 1000 units");
   return say(LengthUnit::Millimeter, "over 1000 units");
@@ -176,15 +220,19 @@ Motion normalise(const Motion& m, const NormaliseOptions& options, NormaliseRepo
   r.up = options.up ? *options.up : detect_up_axis(m, &r.up_reason);
   if (options.up) r.up_reason = "given";
   r.unit_detected = !options.unit;
-  r.unit = options.unit ? *options.unit : detect_unit(m, r.up, &r.unit_reason);
+  r.unit = options.unit ? *options.unit : detect_unit(m, r.up, &r.unit_reason, &r.unit_unsure);
   if (options.unit) r.unit_reason = "given";
   r.scale_factor = meters_per_unit(r.unit);
 
   Motion out = rescale(m, r.scale_factor);
   if (r.up.axis != 1 || r.up.sign != 1) out = change_basis(out, to_y_up(r.up));
   r.height_m = rest_height(out.skeleton);
+  r.floor = options.floor;
+  if (out.frame_count() > 0) r.detected_floor_m = floor_height(forward_kinematics(out));
   if (options.to_floor && out.frame_count() > 0) {
-    r.ground_offset_m = -floor_height(forward_kinematics(out));
+    r.ground_offset_m = options.floor.mode == FloorMode::Detect ? -r.detected_floor_m
+                        : options.floor.mode == FloorMode::Height ? -options.floor.height * r.scale_factor
+                                                                   : 0.0;
     out = translate(out, Vec3(0, r.ground_offset_m, 0));
   }
   if (report) *report = r;

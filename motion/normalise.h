@@ -21,27 +21,45 @@ struct UpAxis {
   static UpAxis parse(const std::string& text);  // "y", "+Z", "-x"; throws Error
 };
 
+// Where the floor is: found from the motion (its lowest points at rest), the file's own zero (what
+// retargeted outputs and game-engine clips mean), or a height given in the file's length unit.
+enum class FloorMode { Detect, File, Height };
+struct Floor {
+  FloorMode mode = FloorMode::Detect;
+  double height = 0;  // FloorMode::Height: along the up axis, in the file's unit
+  static Floor parse(const std::string& text);  // "detect", "file" or a number; throws Error
+  std::string name() const;                     // as parsed
+};
+
 struct NormaliseOptions {
   std::optional<LengthUnit> unit;  // detected when unset
   std::optional<UpAxis> up;        // detected when unset
-  bool to_floor = true;            // shift vertically so the lowest point at rest is at y = 0
+  bool to_floor = true;            // shift vertically so the floor is at y = 0
+  Floor floor;
 };
 
 struct NormaliseReport {
   LengthUnit unit = LengthUnit::Meter;
   bool unit_detected = false;
   std::string unit_reason;
+  bool unit_unsure = false;     // detected, but no unit gives the body a plausible size
   UpAxis up;
   bool up_detected = false;
   std::string up_reason;
   double scale_factor = 1;      // file units → meters
   double ground_offset_m = 0;   // added to every height after scaling
+  Floor floor;
+  // Where the detected floor lies from the file's own zero, in meters (whatever the floor mode): a
+  // clip that floats or sinks as a whole shows here.
+  double detected_floor_m = 0;
   double height_m = 0;          // rest-pose height in the canonical frame
 };
 
 UpAxis detect_up_axis(const Motion& motion, std::string* reason = nullptr);
 // `up` is the file's up axis; the height along it picks the unit.
-LengthUnit detect_unit(const Motion& motion, const UpAxis& up, std::string* reason = nullptr);
+// `unsure` (may be null) is set when no unit gives the body a plausible size (an upright biped
+// outside 1–2.3 m in every unit): the nearest is taken and the reason says so.
+LengthUnit detect_unit(const Motion& motion, const UpAxis& up, std::string* reason = nullptr, bool* unsure = nullptr);
 Motion normalise(const Motion& motion, const NormaliseOptions& options = {}, NormaliseReport* report = nullptr);
 
 // Rest-pose extent along the up axis, in the motion's own unit.

@@ -227,6 +227,76 @@ TEST(Plausibility, ReportsCarryEveryMetricAndTheSourceValues) {
   EXPECT_EQ(html.find("simulated"), std::string::npos);  // no rollouts were run, so no simulated contact bands
 }
 
+// Speed along the path, not the net displacement: a walk around a full circle keeps its Froude number.
+TEST(Plausibility, ATurningWalkKeepsItsSpeed) {
+  const models::Creature human = models::load_creature("human");
+  models::GaitOptions o;
+  o.seconds = 12;
+  o.yaw_rate_rad_s = 30 * motion::kPi / 180;  // a full circle in 12 s
+  const models::GaitResult g = models::generate_gait(human, o);
+  metrics::AnalysisOptions no_sim;
+  no_sim.simulate = false;
+  no_sim.froude_leg_m = human.leg_length_m;  // as validate does with --creature
+  const metrics::ClipAnalysis a = metrics::analyse_clip(g.motion, models::body_spec(human), human.roles(), no_sim);
+  EXPECT_NEAR(a.find("froude")->value, g.summary.froude, 0.05 * g.summary.froude);
+}
+
+// A game rig's toe tip, 10 cm ahead of the toe joint, dips below the floor as the heel rises:
+// the foot turns about its toe then, it does not slide.
+TEST(Plausibility, AToeTipAheadOfTheToeIsNotASlidingSole) {
+  const models::Creature human = models::load_creature("human");
+  models::GaitOptions o;
+  o.seconds = 6;
+  motion::Motion m = models::generate_gait(human, o).motion;
+  int tips = 0;
+  for (int foot : human.roles().feet()) {
+    for (int e : m.skeleton.end_sites_of(foot)) m.skeleton.end_sites[e].offset = motion::Vec3(0, 0, 0.10), ++tips;
+    if (m.skeleton.end_sites_of(foot).empty()) m.skeleton.end_sites.push_back({foot, motion::Vec3(0, 0, 0.10)}), ++tips;
+  }
+  ASSERT_EQ(tips, 2);
+  metrics::AnalysisOptions no_sim;
+  no_sim.simulate = false;
+  const metrics::ClipAnalysis a = metrics::analyse_clip(m, models::body_spec(human), human.roles(), no_sim);
+  EXPECT_EQ(verdict_of(a, "foot_slip"), metrics::Verdict::Pass) << a.find("foot_slip")->value;
+  // … while the same walk sliding its feet still slips.
+  for (int f = 0; f < m.frame_count(); ++f) m.translation(f, 0).z() += 0.15 * std::sin(2 * motion::kPi * 2 * f * m.frame_time_s);
+  EXPECT_NE(verdict_of(metrics::analyse_clip(m, models::body_spec(human), human.roles(), no_sim), "foot_slip"), metrics::Verdict::Pass);
+}
+
+// The MANN walk with its floor wrong over its middle fifth (ramped in and out over 0.25 s), read
+// as a file would be (the floor detected again): sunk, it floats elsewhere or penetrates; raised,
+// it floats.
+TEST(PlausibilityShared, AFloorWrongOverPartOfTheClipIsCaught) {
+  REQUIRE_SHARED_DATA();
+  motion::Motion walk = motion::normalise(motion::read_bvh(test::shared_file("mann-dog/bvh/D1_047z_KAN01_004.bvh")));
+  const motion::Roles roles = motion::detect_roles(walk);
+  walk = motion::rest_from_frame(walk, 0);
+  motion::stand_at_origin(walk.skeleton);
+  const models::BodySpec spec = models::body_spec(walk.skeleton, roles);
+  metrics::AnalysisOptions no_sim;
+  no_sim.simulate = false;
+  const metrics::ClipAnalysis clean = metrics::analyse_clip(walk, spec, roles, no_sim);
+  EXPECT_EQ(verdict_of(clean, "penetration"), metrics::Verdict::Pass);
+  EXPECT_EQ(verdict_of(clean, "float"), metrics::Verdict::Pass) << clean.find("float")->value;
+  const int frames = walk.frame_count(), ramp = static_cast<int>(0.25 / walk.frame_time_s);
+  for (double shift_m : {-0.08, 0.10}) {
+    SCOPED_TRACE(shift_m);
+    motion::Motion m = walk;
+    for (int f = 2 * frames / 5; f < 3 * frames / 5; ++f) {
+      const double in = std::min({1.0, (f - 2 * frames / 5) / static_cast<double>(ramp), (3 * frames / 5 - 1 - f) / static_cast<double>(ramp)});
+      m.translation(f, 0).y() += shift_m * in;
+    }
+    motion::NormaliseOptions as_file;
+    as_file.unit = motion::LengthUnit::Meter;
+    as_file.up = motion::UpAxis{};
+    m = motion::normalise(m, as_file);
+    const metrics::ClipAnalysis a = metrics::analyse_clip(m, spec, roles, no_sim);
+    const bool caught = verdict_of(a, "float") != metrics::Verdict::Pass || verdict_of(a, "penetration") != metrics::Verdict::Pass;
+    EXPECT_TRUE(caught) << "float " << a.find("float")->value << ", penetration " << a.find("penetration")->value;
+    if (shift_m > 0) EXPECT_GT(a.find("float")->value, 0.08);
+  }
+}
+
 TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
   REQUIRE_SHARED_DATA();
   std::vector<std::string> files = test::shared_bvh_files("mann-dog");
@@ -241,6 +311,14 @@ TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
     m = motion::rest_from_frame(m, 0);
     motion::stand_at_origin(m.skeleton);
     const metrics::ClipAnalysis a = metrics::analyse_clip(m, models::body_spec(m.skeleton, roles), roles);
+    if (path.find("D1_ex04") != std::string::npos) {
+      // Not possible as captured: the dog rears up and stays 13 cm or more clear of the floor for
+      // over a second (2.0–3.5 s), held up by something the capture does not show.
+      EXPECT_EQ(verdict_of(a, "float"), metrics::Verdict::Fail) << a.find("float")->value;
+      EXPECT_GE(a.find("float")->worst_begin * m.frame_time_s, 1.8);
+      EXPECT_LE(a.find("float")->worst_end * m.frame_time_s, 3.8);
+      continue;
+    }
     EXPECT_NE(a.verdict, metrics::Verdict::Fail) << metrics::report_json(a, {path, "", ""});
   }
 }

@@ -7,6 +7,8 @@
 #include "motion/fk.h"
 #include "motion/normalise.h"
 #include "../fixtures.h"
+#include "models/creature.h"
+#include "models/gait.h"
 
 using namespace puppetry::motion;
 
@@ -76,4 +78,54 @@ TEST(Normalise, GivenOptionsWinAndAreReported) {
   EXPECT_THROW(parse_unit("furlong"), Error);
   EXPECT_THROW(UpAxis::parse("w"), Error);
   EXPECT_EQ(UpAxis::parse("-z").name(), "-Z");
+}
+
+// A file Puppetry wrote comes back the way it went out: the hexapod's knees stand above its body,
+// its feet (the legs' end sites) below.
+TEST(Normalise, AHexapodWrittenToBvhComesBackUpright) {
+  puppetry::models::GaitOptions o;
+  o.gait = "tripod";
+  o.seconds = 2;
+  const Motion m = puppetry::models::generate_gait(puppetry::models::load_creature("hexapod"), o).motion;
+  NormaliseReport r;
+  const Motion back = normalise(parse_bvh(format_bvh(m)), {}, &r);
+  EXPECT_EQ(r.up.name(), "+Y") << r.up_reason;
+  const Poses a = forward_kinematics(m), b = forward_kinematics(back);
+  for (size_t i = 0; i < a.positions.size(); ++i) EXPECT_LT((a.positions[i] - b.positions[i]).norm(), 2e-3);
+}
+
+// A human rig at twice its size in centimetres is 3.6 m tall in every unit that fits: the nearest
+// unit, flagged as a guess.
+TEST(Normalise, AHumanAtTwiceItsScaleIsAGuessAndSaysSo) {
+  NormaliseReport sure, doubtful;
+  normalise(rescale(puppetry::test::human_walk(), 100), {}, &sure);
+  EXPECT_EQ(sure.unit, LengthUnit::Centimeter);
+  EXPECT_FALSE(sure.unit_unsure) << sure.unit_reason;
+  normalise(rescale(puppetry::test::human_walk(), 200), {}, &doubtful);
+  EXPECT_EQ(doubtful.unit, LengthUnit::Centimeter);
+  EXPECT_TRUE(doubtful.unit_unsure);
+  EXPECT_NE(doubtful.unit_reason.find("UNSURE"), std::string::npos) << doubtful.unit_reason;
+}
+
+// --floor: detected (the default), the file's own zero, or a height in the file's unit; the
+// detected floor's distance from the file's zero is reported whichever is used.
+TEST(Normalise, FloorModes) {
+  const Motion lifted = translate(puppetry::test::human_walk(), Vec3(0, 0.3, 0));  // meters, floating 0.3 m
+  NormaliseOptions o;
+  o.unit = LengthUnit::Meter;
+  NormaliseReport detect, file, given;
+  normalise(lifted, o, &detect);
+  EXPECT_NEAR(detect.ground_offset_m, -0.3, 0.02);
+  EXPECT_NEAR(detect.detected_floor_m, 0.3, 0.02);
+  o.floor = Floor::parse("file");
+  const Motion kept = normalise(lifted, o, &file);
+  EXPECT_EQ(file.ground_offset_m, 0);
+  EXPECT_NEAR(file.detected_floor_m, 0.3, 0.02);
+  EXPECT_NEAR(forward_kinematics(kept).position(0, 0).y(), forward_kinematics(lifted).position(0, 0).y(), 1e-12);
+  o.floor = Floor::parse("0.1");
+  normalise(lifted, o, &given);
+  EXPECT_DOUBLE_EQ(given.ground_offset_m, -0.1);
+  EXPECT_EQ(given.floor.name(), "0.1");
+  EXPECT_THROW(Floor::parse("lowest"), Error);
+  EXPECT_THROW(Floor::parse("nan"), Error);
 }
