@@ -13,7 +13,6 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "metrics/plausibility.h"
 #include "models/pairs.h"
 #include "motion/bvh.h"
 #include "motion/edit.h"
@@ -73,10 +72,6 @@ transfer::RealismSet species_set(const std::vector<std::string>& files, double f
   return transfer::realism_set(clips, fps);
 }
 
-double number(const metrics::ClipAnalysis& a, const char* id) {
-  const metrics::Metric* m = a.find(id);
-  return m && m->applicable ? m->value : std::nan("");
-}
 
 Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
@@ -202,14 +197,13 @@ Runner add_eval_retarget_command(CLI::App& app) {
       v.no_sim = !o->sim;
             v.batch_mode = true;
             const fs::path report = dir / job.clip;
-            const metrics::ClipAnalysis a = validate_clip(v, bvh, report.string());
+            const ValidationOutcome a = g_validate_runner(v, bvh, report.string());
             row["report"] = fs::relative(report / "report.html", out).string();
-            row["verdict"] = metrics::verdict_name(a.verdict);
+            row["verdict"] = a.verdict;
             Json metrics_json;
-            for (const metrics::Metric& m : a.metrics) metrics_json[m.id] = {{"value", finite_or_null(m.applicable ? m.value : std::nan(""))},
-                                                                            {"verdict", m.applicable ? metrics::verdict_name(m.verdict) : "n/a"}};
+            for (const ValidationOutcome::Entry& m : a.metrics) metrics_json[m.id] = {{"value", finite_or_null(m.value)}, {"verdict", m.verdict}};
             row["metrics"] = metrics_json;
-            for (const char* id : {"contact_correlation", "stride_frequency_ratio", "speed_ratio"}) row["fidelity"][id] = finite_or_null(number(a, id));
+            for (const char* id : {"contact_correlation", "stride_frequency_ratio", "speed_ratio"}) row["fidelity"][id] = finite_or_null(a.value(id));
             const transfer::PathAgreement pa = transfer::path_agreement(r.motion, target.roles, source.motion, source.body.roles, r.summary.length_scale);
             row["fidelity"]["turn_error_deg"] = pa.turn_error_deg;
             row["fidelity"]["curvature_error"] = pa.curvature_error;

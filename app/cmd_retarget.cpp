@@ -7,7 +7,6 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "metrics/plausibility.h"
 #include "motion/bvh.h"
 #include "motion/edit.h"
 #include "motion/error.h"
@@ -114,8 +113,8 @@ Runner add_retarget_command(CLI::App& app) {
       v.frame = o->frame;
       v.input_canonical = true;
       v.no_sim = o->no_sim;
-      const metrics::ClipAnalysis a = validate_clip(v, o->output, o->validate_dir);
-      std::printf("validation: %s (%s/report.html)\n", metrics::verdict_name(a.verdict), o->validate_dir.c_str());
+      const ValidationOutcome a = g_validate_runner(v, o->output, o->validate_dir);
+      std::printf("validation: %s (%s/report.html)\n", a.verdict.c_str(), o->validate_dir.c_str());
     }
     return kExitOk;
   };

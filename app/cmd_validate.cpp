@@ -1,6 +1,7 @@
 // puppetry validate: could this motion really happen? Metrics with verdicts, report.json and
 // report.html, for one clip (against its source when given) or a whole folder.
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <mutex>
 #include <thread>
@@ -8,8 +9,8 @@
 #include <filesystem>
 
 #include "commands.h"
-#include "metrics/plausibility.h"
-#include "metrics/report.h"
+#include "validate/plausibility.h"
+#include "validate/report.h"
 #include "models/creature.h"
 #include "models/mjcf.h"
 #include "motion/bvh.h"
@@ -19,8 +20,7 @@
 #include "motion/file_io.h"
 #include "motion/fk.h"
 #include "motion/roles.h"
-#include "transfer/body.h"
-#include "transfer/source.h"
+#include "validate/subject.h"
 
 namespace puppetry::app {
 
@@ -28,62 +28,25 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Subject {
-  motion::Motion motion;
-  int dropped_frames = 0;  // leading frames cut off by a jump (CMU's synthetic T-pose)
-  motion::Roles roles;
-  models::BodySpec spec;
-  std::string creature;
-  double leg_m = 0;
-  motion::NormaliseReport frame;  // how the file was brought to meters, Y-up and the floor
-};
-
-// A clip with its body: the named creature's, or one derived from the clip itself, resting in
-// its frame with the most feet down (BVH rest poses are often not standing poses).
-// `as_source`: an in-place clip (a game loop) is given the root motion its feet push for, as
-// retarget gives it, so the target's speed is compared with the speed the source implies.
-Subject subject_of(const std::string& input, const std::string& given_creature, const FrameOptions& frame, bool canonical = false,
-                   bool as_source = false) {
-  Subject s;
-  motion::Motion m = canonical ? motion::read_bvh(input) : load_canonical(input, frame, &s.frame);
+// The clip (or built-in) as validate reads it, with its body; `frame` gets how it was normalised.
+validate::Subject load_subject(const std::string& input, const std::string& given_creature, const FrameOptions& frame,
+                               bool canonical, bool as_source, motion::NormaliseReport& report) {
+  motion::Motion m = canonical ? motion::read_bvh(input) : load_canonical(input, frame, &report);
   if (canonical) {  // Puppetry's own output, read as it is: its floor is its zero
-    s.frame.floor.mode = motion::FloorMode::File;
-    if (m.frame_count() > 0) s.frame.detected_floor_m = motion::floor_height(motion::forward_kinematics(m));
+    report.floor.mode = motion::FloorMode::File;
+    if (m.frame_count() > 0) report.detected_floor_m = motion::floor_height(motion::forward_kinematics(m));
   }
-  s.dropped_frames = motion::leading_jump_frames(m);
-  if (s.dropped_frames > 0) m = motion::crop(m, s.dropped_frames, m.frame_count());
   const std::string creature = given_creature.empty() ? builtin_creature(input) : given_creature;
-  if (!creature.empty()) {
-    const models::Creature c = models::load_creature(creature);
-    s.spec = models::body_spec(c);
-    s.roles = c.roles();
-    s.creature = c.plan.name;
-    s.leg_m = c.leg_length_m;
-    s.motion = m;
-    return s;
-  }
-  s.roles = motion::detect_roles(m);
-  if (s.roles.feet().empty()) throw motion::Error(input + ": no feet found; give --creature or a roles file");
-  // The standing rest, facing +Z: foot places read front and back from it.
-  m = transfer::on_standing_skeleton(m, s.roles);
-  const transfer::Body body = transfer::body_of_standing(m, s.roles, fs::path(input).stem().string());
-  if (as_source) m = transfer::add_root_motion(m, s.roles, body.leg_length_m);
-  s.spec = models::body_spec(body.skeleton, s.roles);
-  s.spec.name = body.name;
-  s.creature = "derived from the clip (" + std::to_string(s.roles.feet().size()) + " feet, " +
-               std::to_string(static_cast<int>(std::lround(s.spec.mass_kg))) + " kg at 1000 kg/m³)";
-  s.leg_m = body.leg_length_m;
-  s.motion = m;
-  return s;
+  return validate::subject_of(std::move(m), creature, fs::path(input).stem().string(), as_source);
 }
 
-std::string summary_line(const std::string& name, const metrics::ClipAnalysis& a) {
+std::string summary_line(const std::string& name, const validate::ClipAnalysis& a) {
   char buf[128];
-  std::snprintf(buf, sizeof buf, "%-40s %s", name.c_str(), metrics::verdict_name(a.verdict));
+  std::snprintf(buf, sizeof buf, "%-40s %s", name.c_str(), validate::verdict_name(a.verdict));
   std::string line = buf;
-  for (const metrics::Metric& m : a.metrics) {
-    if (m.verdict == metrics::Verdict::Pass) continue;
-    std::snprintf(buf, sizeof buf, "  %s=%.3g (%s)", m.id.c_str(), m.value, metrics::verdict_name(m.verdict));
+  for (const validate::Metric& m : a.metrics) {
+    if (m.verdict == validate::Verdict::Pass) continue;
+    std::snprintf(buf, sizeof buf, "  %s=%.3g (%s)", m.id.c_str(), m.value, validate::verdict_name(m.verdict));
     line += buf;
   }
   return line;
@@ -91,9 +54,10 @@ std::string summary_line(const std::string& name, const metrics::ClipAnalysis& a
 
 }  // namespace
 
-metrics::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string& input, const std::string& out_dir) {
-  const Subject target = subject_of(input, o.creature, o.frame, o.input_canonical);
-  metrics::AnalysisOptions ao;
+validate::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string& input, const std::string& out_dir) {
+  motion::NormaliseReport frame;
+  const validate::Subject target = load_subject(input, o.creature, o.frame, o.input_canonical, false, frame);
+  validate::AnalysisOptions ao;
   ao.simulate = !o.no_sim;
   ao.search = o.search;
   ao.search_options.seed = o.search_seed;
@@ -108,29 +72,40 @@ metrics::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string&
     };
   }
   ao.froude_leg_m = target.leg_m;
-  metrics::ClipAnalysis a = metrics::analyse_clip(target.motion, target.spec, target.roles, ao);
+  validate::ClipAnalysis a = validate::analyse_clip(target.motion, target.spec, target.roles, ao);
   if (a.search) {
     std::fprintf(stderr, "%s: search kept it up %d/%d frames (plain tracking %d) in %.1f s: %ld trials, %d backtracks, %.0f steps/s\n",
                  input.c_str(), a.search->frames, a.frames, a.search->plain_frames, a.search->seconds, a.search->trials,
                  a.search->backtracks, a.search->steps_per_second);
   }
-  metrics::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
-  info.floor = target.frame.floor.name();
-  info.detected_floor_m = target.frame.detected_floor_m;
-  if (target.frame.unit_unsure) {
-    info.unit_doubt = target.frame.unit_reason;
-    std::fprintf(stderr, "%s: unit %s\n", input.c_str(), target.frame.unit_reason.c_str());
+  validate::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
+  info.floor = frame.floor.name();
+  info.detected_floor_m = frame.detected_floor_m;
+  if (frame.unit_unsure) {
+    info.unit_doubt = frame.unit_reason;
+    std::fprintf(stderr, "%s: unit %s\n", input.c_str(), frame.unit_reason.c_str());
   }
   if (!o.source.empty()) {
-    const Subject source = subject_of(o.source, o.source_creature, o.frame, false, true);
+    motion::NormaliseReport source_frame;
+    const validate::Subject source = load_subject(o.source, o.source_creature, o.frame, false, true, source_frame);
     ao.froude_leg_m = source.leg_m;
-    const metrics::ClipAnalysis s = metrics::analyse_clip(source.motion, source.spec, source.roles, ao);
-    metrics::compare_with_source(a, s, target.leg_m, source.leg_m);
+    const validate::ClipAnalysis s = validate::analyse_clip(source.motion, source.spec, source.roles, ao);
+    validate::compare_with_source(a, s, target.leg_m, source.leg_m);
   }
   fs::create_directories(out_dir);
-  motion::write_file_atomic((fs::path(out_dir) / "report.json").string(), metrics::report_json(a, info));
-  motion::write_file_atomic((fs::path(out_dir) / "report.html").string(), metrics::report_html(a, info, target.motion, target.roles));
+  motion::write_file_atomic((fs::path(out_dir) / "report.json").string(), validate::report_json(a, info));
+  motion::write_file_atomic((fs::path(out_dir) / "report.html").string(), validate::report_html(a, info, target.motion, target.roles));
   return a;
+}
+
+ValidationOutcome validate_in_process(const ValidateRequest& request, const std::string& input, const std::string& out_dir) {
+  const validate::ClipAnalysis a = validate_clip(request, input, out_dir);
+  ValidationOutcome o;
+  o.verdict = validate::verdict_name(a.verdict);
+  for (const validate::Metric& m : a.metrics) {
+    o.metrics.push_back({m.id, m.applicable ? validate::verdict_name(m.verdict) : "n/a", m.applicable ? m.value : std::nan("")});
+  }
+  return o;
 }
 
 Runner add_validate_command(CLI::App& app) {
@@ -147,6 +122,8 @@ Runner add_validate_command(CLI::App& app) {
                 "Where plain tracking falls, search for corrections to the servo targets that keep the creature up "
                 "(survival is then the search's; minutes for a long clip)");
   cmd->add_option("--search-seed", o->search_seed, "Seed of the search's random trials")->needs("--search");
+  cmd->add_flag("--canonical", o->input_canonical,
+                "The clip is Puppetry's own output (meters, Y-up, its floor at zero): read as it is (the source is still detected)");
   o->frame.add_to(*cmd);
   return [o]() {
     if (o->input.empty() == o->batch.empty()) throw motion::Error("give a clip or --batch FOLDER");
@@ -159,8 +136,8 @@ Runner add_validate_command(CLI::App& app) {
       std::sort(files.begin(), files.end());
       // Clips in parallel, one per core; results are printed and listed in file order.
       std::vector<std::string> lines(files.size());
-      std::vector<metrics::ClipAnalysis> analyses(files.size());
-      std::vector<metrics::IndexRow> rows(files.size());
+      std::vector<validate::ClipAnalysis> analyses(files.size());
+      std::vector<validate::IndexRow> rows(files.size());
       std::atomic<size_t> next{0}, done{0};
       std::atomic<int> failed{0};
       std::mutex progress;
@@ -186,10 +163,10 @@ Runner add_validate_command(CLI::App& app) {
       for (std::thread& t : threads) t.join();
       for (const std::string& line : lines) std::printf("%s\n", line.c_str());
       fs::create_directories(o->output);
-      motion::write_file_atomic((fs::path(o->output) / "index.html").string(), metrics::index_html(o->batch, rows));
+      motion::write_file_atomic((fs::path(o->output) / "index.html").string(), validate::index_html(o->batch, rows));
       return failed ? kExitFailure : kExitOk;
     }
-    const metrics::ClipAnalysis a = validate_clip(*o, o->input, o->output);
+    const validate::ClipAnalysis a = validate_clip(*o, o->input, o->output);
     std::printf("%s\n", summary_line(o->input, a).c_str());
     return kExitOk;
   };

@@ -12,7 +12,7 @@
 #include "motion/roles.h"
 #include "transfer/retarget.h"
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 struct ClipAnalysis;
 }
 
@@ -99,7 +99,24 @@ struct ValidateRequest {
   bool batch_mode = false;  // clips in parallel: each search on one thread, no progress lines
   bool input_canonical = false;  // the input is Puppetry's own output (meters, Y-up): read as it is
 };
-// Validates `input` and writes report.json and report.html into `out_dir`.
-metrics::ClipAnalysis validate_clip(const ValidateRequest& request, const std::string& input, const std::string& out_dir);
+// Validates `input` and writes report.json and report.html into `out_dir` (in `puppetry` only).
+validate::ClipAnalysis validate_clip(const ValidateRequest& request, const std::string& input, const std::string& out_dir);
+
+// A validation as the other commands use it: its verdict and every metric's value and verdict.
+struct ValidationOutcome {
+  struct Entry {
+    std::string id, verdict;  // verdict "n/a" when the metric does not apply
+    double value = 0;         // NaN when it does not apply
+  };
+  std::string verdict;
+  std::vector<Entry> metrics;
+  double value(const std::string& id) const;  // NaN when absent or not applicable
+};
+// What retarget --validate and eval-retarget --sim run: validate_clip in `puppetry`; in
+// `puppetry-ae`, which does not link MuJoCo, `puppetry validate` beside it as a child process.
+using ValidateRunner = std::function<ValidationOutcome(const ValidateRequest&, const std::string& input, const std::string& out_dir)>;
+extern ValidateRunner g_validate_runner;
+ValidationOutcome validate_in_process(const ValidateRequest& request, const std::string& input, const std::string& out_dir);
+ValidationOutcome validate_in_child(const ValidateRequest& request, const std::string& input, const std::string& out_dir);
 
 }  // namespace puppetry::app

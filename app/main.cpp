@@ -3,6 +3,7 @@
 
 int main(int argc, char** argv) {
   using namespace puppetry::app;
+  g_validate_runner = validate_in_process;
   CLI::App app{"Puppetry: retarget motion between any skeletons and validate it physically."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "puppetry 0.1.0");

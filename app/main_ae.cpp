@@ -7,6 +7,7 @@ int main(int argc, char** argv) {
   using namespace puppetry::app;
   register_neural_methods();
   g_stream_runner = run_stream;
+  g_validate_runner = validate_in_child;  // this binary does not link the simulator
   CLI::App app{"Puppetry's networks (run as `puppetry train-ae|reconstruct|eval-ae|train-transfer`, or retarget with a neural method)."};
   app.name("puppetry");
   app.require_subcommand(1);

@@ -29,11 +29,21 @@ target_compile_definitions(sim_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
-add_executable(metrics_tests metrics/validate_test.cpp metrics/phase_test.cpp)
+add_executable(metrics_tests metrics/phase_test.cpp)
 target_link_libraries(metrics_tests PRIVATE puppetry::metrics puppetry::models nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(metrics_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(metrics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+add_executable(validate_tests validate/validate_test.cpp validate/layering_test.cpp)
+target_link_libraries(validate_tests PRIVATE puppetry::validate nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(validate_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET puppetry-ae)
+  target_compile_definitions(validate_tests PRIVATE PUPPETRY_AE_BIN="$<TARGET_FILE:puppetry-ae>")
+  add_dependencies(validate_tests puppetry-ae)
+endif()
+gtest_discover_tests(validate_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 add_executable(transfer_tests transfer/transfer_test.cpp)
 target_link_libraries(transfer_tests PRIVATE puppetry::transfer GTest::gtest_main)

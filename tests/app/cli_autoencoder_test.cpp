@@ -153,9 +153,17 @@ TEST(CliTransfer, TrainsATransferAndRetargetsAHumanOntoTheDogThroughIt) {
 
   // `puppetry retarget` hands a neural method over to puppetry-ae and writes a dog clip.
   const std::string out = root + "/dog.bvh";
-  r = run("retarget builtin:human-walk --to dog --method lst --models " + models + " -o " + out + " --summary " + root + "/s.json");
+  r = run("retarget builtin:human-walk --to dog --method lst --models " + models + " -o " + out + " --summary " + root +
+          "/s.json --validate " + root + "/report --no-sim");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("-> dog (lst)"), std::string::npos) << r.out;
+  // … and validates it through `puppetry validate` (puppetry-ae has no simulator), reading the
+  // output as it is: its floor is its zero.
+  EXPECT_NE(r.out.find("validation: "), std::string::npos) << r.out;
+  const auto report = nlohmann::json::parse(puppetry::motion::read_file(root + "/report/report.json"));
+  EXPECT_EQ(report["floor"]["mode"], "file");
+  EXPECT_EQ(report["creature"], "dog");
+  EXPECT_TRUE(report["metrics"].contains("speed_ratio"));  // compared with its source
   const puppetry::motion::Motion dog = puppetry::motion::read_bvh(out);
   EXPECT_EQ(dog.joint_count(), 21);
   const auto summary = nlohmann::json::parse(puppetry::motion::read_file(root + "/s.json"));

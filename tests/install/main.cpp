@@ -5,6 +5,7 @@
 #include <motion/bvh.h>
 #include <transfer/retarget.h>
 #include <transfer/source.h>
+#include <validate/plausibility.h>
 
 #include <cstdio>
 
@@ -21,5 +22,11 @@ int main() {
   const puppetry::transfer::RetargetResult r =
       puppetry::transfer::retarget(source.motion, source.body, human, puppetry::transfer::correspond(source.body, human), {});
   std::printf("installed puppetry: the trot retargeted onto the human, %d frames\n", r.motion.frame_count());
-  return back.frame_count() == m.frame_count() && r.motion.frame_count() > 0 ? 0 : 1;
+  // The installed validation library, without the rollouts.
+  puppetry::validate::AnalysisOptions no_sim;
+  no_sim.simulate = false;
+  const puppetry::models::Creature dog = puppetry::models::load_creature("dog");
+  const puppetry::validate::ClipAnalysis a = puppetry::validate::analyse_clip(m, puppetry::models::body_spec(dog), dog.roles(), no_sim);
+  std::printf("installed puppetry: the trot validated, %s\n", puppetry::validate::verdict_name(a.verdict));
+  return back.frame_count() == m.frame_count() && r.motion.frame_count() > 0 && !a.metrics.empty() ? 0 : 1;
 }

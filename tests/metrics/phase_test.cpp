@@ -9,7 +9,6 @@
 #include "models/creature.h"
 #include "models/gait.h"
 #include "motion/contacts.h"
-#include "sim/support.h"
 
 namespace puppetry {
 namespace {
@@ -110,15 +109,6 @@ TEST(Phase, ContactPatternsCorrelateWhenTheFeetAlternateAlike) {
   EXPECT_LT(*with_gallop, 0.5);
 }
 
-TEST(Support, DistancesOutsideTheHull) {
-  const std::vector<sim::FloorPoint> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}};
-  EXPECT_EQ(sim::convex_hull(square).size(), 4u);
-  EXPECT_DOUBLE_EQ(sim::distance_outside_hull_m(square, {0.3, 0.6}), 0);
-  EXPECT_NEAR(sim::distance_outside_hull_m(square, {1.5, 0.5}), 0.5, 1e-12);
-  EXPECT_NEAR(sim::distance_outside_hull_m(square, {2, 2}), std::sqrt(2.0), 1e-12);
-  EXPECT_NEAR(sim::distance_outside_hull_m({{0, 0}, {2, 0}}, {1, 0.3}), 0.3, 1e-12);  // a segment: two feet
-  EXPECT_NEAR(sim::distance_outside_hull_m({{1, 1}}, {1, 0}), 1, 1e-12);              // one paw
-}
 
 }  // namespace
 }  // namespace puppetry

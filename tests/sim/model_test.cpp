@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "motion/normalise.h"
 #include "sim/model.h"
 #include "sim/replay.h"
+#include "sim/support.h"
 
 namespace puppetry {
 namespace {
@@ -118,6 +120,16 @@ TEST(SimModelShared, RealSkeletonsWithoutABodyPlan) {
     const sim::Creature s = sim::Creature::build(spec);
     for (int frame : {0, m.frame_count() / 2}) sim::check_model_matches_motion(s, m, frame);
   }
+}
+
+TEST(Support, DistancesOutsideTheHull) {
+  const std::vector<sim::FloorPoint> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}};
+  EXPECT_EQ(sim::convex_hull(square).size(), 4u);
+  EXPECT_DOUBLE_EQ(sim::distance_outside_hull_m(square, {0.3, 0.6}), 0);
+  EXPECT_NEAR(sim::distance_outside_hull_m(square, {1.5, 0.5}), 0.5, 1e-12);
+  EXPECT_NEAR(sim::distance_outside_hull_m(square, {2, 2}), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(sim::distance_outside_hull_m({{0, 0}, {2, 0}}, {1, 0.3}), 0.3, 1e-12);  // a segment: two feet
+  EXPECT_NEAR(sim::distance_outside_hull_m({{1, 1}}, {1, 0}), 1, 1e-12);              // one paw
 }
 
 }  // namespace

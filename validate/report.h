@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "metrics/plausibility.h"
+#include "validate/plausibility.h"
 #include "motion/motion.h"
 #include "motion/roles.h"
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 
 struct ReportInfo {
   std::string clip, creature, source;  // names shown in the report
@@ -32,4 +32,4 @@ struct IndexRow {
 };
 std::string index_html(const std::string& title, const std::vector<IndexRow>& rows);
 
-}  // namespace puppetry::metrics
+}  // namespace puppetry::validate

@@ -1,16 +1,16 @@
-#include "metrics/report.h"
+#include "validate/report.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "metrics/grading.h"
+#include "validate/grading.h"
 #include "metrics/strip.h"
 #include "metrics/svg.h"
 #include "motion/contacts.h"
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 
 namespace {
 
@@ -28,7 +28,7 @@ std::string time_plot(const std::string& title, double seconds, const std::vecto
                       const std::vector<std::vector<uint8_t>>& bands = {}, const std::vector<std::string>& band_names = {},
                       int bands_per_colour = 2) {
   const double w = 900, h = 170, left = 110, top = 24, bar = 8;
-  Svg svg(w + left + 20, top + h + 30 + bands.size() * (bar + 3) + 10);
+  metrics::Svg svg(w + left + 20, top + h + 30 + bands.size() * (bar + 3) + 10);
   svg.text(left, 16, title, 13);
   double hi = 1e-9, lo = 0;
   for (const auto& s : series) {
@@ -69,10 +69,10 @@ std::string time_plot(const std::string& title, double seconds, const std::vecto
 
 // The feet's relative phases on a stride clock: foot 0 at the top, time running clockwise; small
 // dots per fitted window, big dots their mean, rings the nearest canonical gait at its best shift.
-std::string phase_clock(const std::string& title, const GaitPhase& phase, const std::vector<FootPlace>& places,
+std::string phase_clock(const std::string& title, const metrics::GaitPhase& phase, const std::vector<metrics::FootPlace>& places,
                         const std::vector<std::string>& names) {
   const double r = 80, cx = 110, cy = 120;
-  Svg svg(440, 250);
+  metrics::Svg svg(440, 250);
   svg.text(10, 16, title, 13);
   if (!phase.valid) {
     svg.text(10, 40, "no stride fits: the feet do not all step", 11);
@@ -86,9 +86,9 @@ std::string phase_clock(const std::string& title, const GaitPhase& phase, const 
   auto at = [&](double cycles, double radius) {
     return std::pair<double, double>{cx + radius * std::sin(2 * M_PI * cycles), cy - radius * std::cos(2 * M_PI * cycles)};
   };
-  for (const GaitPattern& p : canonical_patterns(places)) {
+  for (const metrics::GaitPattern& p : metrics::canonical_patterns(places)) {
     if (p.name != phase.nearest_gait) continue;
-    const double shift = best_shift_cycles(phase.relative_cycles, p.touchdown_cycles);
+    const double shift = metrics::best_shift_cycles(phase.relative_cycles, p.touchdown_cycles);
     for (size_t k = 0; k < p.touchdown_cycles.size(); ++k) {
       const auto [x, y] = at(p.touchdown_cycles[k] + shift, r);
       svg.ring(x, y, 9, kColors[k % 8], 1.5);
@@ -166,20 +166,20 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
 
 std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const motion::Motion& motion, const motion::Roles& roles) {
   const double seconds = a.frames * a.frame_time_s;
-  std::string h = "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry report: " + svg_escape(info.clip) +
+  std::string h = "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry report: " + metrics::svg_escape(info.clip) +
                   "</title><style>body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse}"
                   "td,th{padding:4px 10px;border-bottom:1px solid #ddd;text-align:left;font-size:13px}"
                   ".pass{background:#d9f2d9}.warn{background:#fff1c2}.fail{background:#f7c9c9}"
                   ".badge{display:inline-block;padding:4px 12px;border-radius:4px;font-weight:bold}</style></head><body>\n";
-  h += "<h1>" + svg_escape(info.clip) + "</h1>\n<p>creature: " + svg_escape(info.creature) +
-       (info.source.empty() ? "" : " · source: " + svg_escape(info.source)) + " · " + fmt(seconds, "%.1f") + " s, " +
+  h += "<h1>" + metrics::svg_escape(info.clip) + "</h1>\n<p>creature: " + metrics::svg_escape(info.creature) +
+       (info.source.empty() ? "" : " · source: " + metrics::svg_escape(info.source)) + " · " + fmt(seconds, "%.1f") + " s, " +
        std::to_string(a.frames) + " frames" +
        (info.dropped_leading_frames > 0 ? " (the file's first " + std::to_string(info.dropped_leading_frames) +
                                               (info.dropped_leading_frames == 1 ? " frame" : " frames") +
                                               " dropped: a jump cuts them off from the take)"
                                         : "") +
-       "</p>\n<p>floor: " + svg_escape(info.floor) + " · the detected floor lies " + fmt(100 * info.detected_floor_m, "%+.1f") +
-       " cm from the file's own zero" + (info.unit_doubt.empty() ? "" : " · <b>unit: " + svg_escape(info.unit_doubt) + "</b>") +
+       "</p>\n<p>floor: " + metrics::svg_escape(info.floor) + " · the detected floor lies " + fmt(100 * info.detected_floor_m, "%+.1f") +
+       " cm from the file's own zero" + (info.unit_doubt.empty() ? "" : " · <b>unit: " + metrics::svg_escape(info.unit_doubt) + "</b>") +
        "</p>\n";
   h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
   if (a.survived_frames.size() == 2) {
@@ -192,7 +192,7 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
            fmt_cm(a.search->p95_root_error_m) + " of the motion 95 % of the time)";
     }
     if (a.fall.fell()) {
-      h += " (" + svg_escape(a.failure) + " at " + fmt(a.fall.end * a.frame_time_s, "%.2f") + " s; in the half second before, the clip stands on as few as " +
+      h += " (" + metrics::svg_escape(a.failure) + " at " + fmt(a.fall.end * a.frame_time_s, "%.2f") + " s; in the half second before, the clip stands on as few as " +
            std::to_string(a.fall.fewest_feet_down) + " of " + std::to_string(a.feet) + " feet, needs up to " +
            fmt(a.fall.most_residual_force, "%.2f") + " m·g of outside force and puts its zero-moment point up to " +
            fmt_cm(a.fall.most_zmp_outside_m) + " off its support)";
@@ -204,13 +204,13 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
     const std::string bound = m.below ? "&lt; " : "&gt; ";
     const std::string verdict = m.applicable ? verdict_name(m.verdict) : "n/a";
     h += "<tr class=\"" + verdict + "\"><td>" + m.id + "</td><td>" + (m.applicable ? fmt(m.value) : "n/a") + "</td><td>" +
-         svg_escape(m.unit) + "</td><td>" + (m.warn > 0 ? bound + fmt(m.warn) : "") + "</td><td>" +
+         metrics::svg_escape(m.unit) + "</td><td>" + (m.warn > 0 ? bound + fmt(m.warn) : "") + "</td><td>" +
          (m.fail > 0 ? bound + fmt(m.fail) : "") + "</td><td>" + (m.source_value ? fmt(*m.source_value) : "") + "</td><td>" +
          verdict + "</td><td>" +
          (m.verdict != Verdict::Pass && m.worst_begin >= 0
               ? fmt(m.worst_begin * a.frame_time_s, "%.2f") + "–" + fmt(m.worst_end * a.frame_time_s, "%.2f") + " s"
               : "") +
-         "</td><td>" + svg_escape(m.description) + "</td></tr>\n";
+         "</td><td>" + metrics::svg_escape(m.description) + "</td></tr>\n";
   }
   h += "</table>\n";
   // Foot heights with contact bands per foot: the labels, the kinematic replay's touches and the
@@ -256,9 +256,9 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
        phase_clock("this clip", a.phase, a.foot_places, a.foot_names);
   if (a.source_phase) h += phase_clock("source", *a.source_phase, {}, a.source_foot_names);
   const motion::ContactLabels labels = motion::label_contacts(motion, roles);
-  StripOptions so;
+  metrics::StripOptions so;
   so.title = info.clip;
-  h += "<h2>Poses</h2>\n" + stick_strip_svg(motion, roles, &labels, so);
+  h += "<h2>Poses</h2>\n" + metrics::stick_strip_svg(motion, roles, &labels, so);
   h += "</body></html>\n";
   return h;
 }
@@ -275,7 +275,7 @@ std::string index_html(const std::string& title, const std::vector<IndexRow>& ro
   for (const IndexRow& r : rows) {
     if (!r.analysis) {
       ++count[3];
-      table += "<tr class=\"fail\"><td>" + svg_escape(r.name) + "</td><td>error</td><td colspan=\"8\">" + svg_escape(r.error) +
+      table += "<tr class=\"fail\"><td>" + metrics::svg_escape(r.name) + "</td><td>error</td><td colspan=\"8\">" + metrics::svg_escape(r.error) +
                "</td></tr>\n";
       continue;
     }
@@ -288,23 +288,23 @@ std::string index_html(const std::string& title, const std::vector<IndexRow>& ro
       list += (list.empty() ? "" : ", ") + m.id;
     }
     const std::string verdict = verdict_name(a.verdict);
-    table += "<tr class=\"" + verdict + "\"><td><a href=\"" + svg_escape(r.link) + "\">" + svg_escape(r.name) + "</a></td><td>" + verdict +
+    table += "<tr class=\"" + verdict + "\"><td><a href=\"" + metrics::svg_escape(r.link) + "\">" + metrics::svg_escape(r.name) + "</a></td><td>" + verdict +
              "</td><td>" + fmt(a.frames * a.frame_time_s, "%.1f") + "</td><td>" + fails + "</td><td>" + warns + "</td><td>" +
              value(a, "residual_force", "%.2f") + "</td><td>" + value(a, "cop_support", "%.2f") + "</td><td>" +
              value(a, "foot_slip", "%.3f") + "</td><td>" +
              (a.survived_frames.size() == 2 ? fmt(100.0 * a.survived_frames[1] / std::max(1, a.frames), "%.0f") + " %" : "") +
-             "</td><td>" + svg_escape(a.phase.nearest_gait) + "</td></tr>\n";
+             "</td><td>" + metrics::svg_escape(a.phase.nearest_gait) + "</td></tr>\n";
   }
   table += "</table>\n";
-  return "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry batch: " + svg_escape(title) +
+  return "<!doctype html><html><head><meta charset=\"utf-8\"><title>Puppetry batch: " + metrics::svg_escape(title) +
          "</title><style>body{font-family:sans-serif;margin:24px}table{border-collapse:collapse}"
          "td,th{padding:4px 10px;border-bottom:1px solid #ddd;text-align:left;font-size:13px}"
          ".pass{background:#d9f2d9}.warn{background:#fff1c2}.fail{background:#f7c9c9}</style></head><body>\n<h1>" +
-         svg_escape(title) + "</h1>\n<p>" + std::to_string(rows.size()) + " clips: " + std::to_string(count[0]) + " pass, " +
+         metrics::svg_escape(title) + "</h1>\n<p>" + std::to_string(rows.size()) + " clips: " + std::to_string(count[0]) + " pass, " +
          std::to_string(count[1]) + " warn, " + std::to_string(count[2]) + " fail" +
          (count[3] ? ", " + std::to_string(count[3]) + " could not be read" : std::string()) +
          ". ZMP outside: share of stance frames whose zero-moment point is off the support polygon; unassisted: how much "
          "of the clip the creature tracks without help.</p>\n" + table + "</body></html>\n";
 }
 
-}  // namespace puppetry::metrics
+}  // namespace puppetry::validate

@@ -1,18 +1,18 @@
-#include "metrics/plausibility.h"
+#include "validate/plausibility.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "metrics/body_metrics.h"
+#include "validate/body_metrics.h"
 #include "metrics/gait_timing.h"
-#include "metrics/grading.h"
+#include "validate/grading.h"
 #include "motion/fk.h"
 #include "motion/stats.h"
 #include "sim/dynamics.h"
 #include "sim/replay.h"
 #include "sim/tracking.h"
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 
 const char* verdict_name(Verdict v) { return v == Verdict::Pass ? "pass" : v == Verdict::Warn ? "warn" : "fail"; }
 
@@ -235,21 +235,21 @@ ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec,
   }
 
   // Gait: informational for one clip; compared when a source is given.
-  const GaitTiming timing = gait_timing(labels, dt);
+  const metrics::GaitTiming timing = metrics::gait_timing(labels, dt);
   double hz = 0, duty = 0;
   int stepping = 0;
-  for (const LimbTiming& limb : timing.limbs) {
+  for (const metrics::LimbTiming& limb : timing.limbs) {
     if (limb.stride_hz > 0) hz += limb.stride_hz, ++stepping;
     duty += limb.duty_factor / std::max<size_t>(1, timing.limbs.size());
   }
-  const double speed = path_speed_m_s(m);  // along the path travelled, not the net displacement
+  const double speed = metrics::path_speed_m_s(m);  // along the path travelled, not the net displacement
   a.metrics.push_back(graded("stride_frequency", "Hz", "mean stride frequency of the stepping feet", stepping ? hz / stepping : 0, 0, 0));
   a.metrics.push_back(graded("duty_factor", "", "mean fraction of the time each foot is down", duty, 0, 0));
   const double froude_leg = o.froude_leg_m > 0 ? o.froude_leg_m : leg;
   a.metrics.push_back(graded("froude", "", "v²/(g·leg) from the root's mean speed along its path, leg the hip height",
                              speed * speed / (kG * froude_leg), 0, 0));
-  a.foot_places = foot_places(m, roles, labels.feet);
-  a.phase = analyse_phase(a.contact, a.feet, dt, a.foot_places);
+  a.foot_places = metrics::foot_places(m, roles, labels.feet);
+  a.phase = metrics::analyse_phase(a.contact, a.feet, dt, a.foot_places);
   if (!a.phase.valid || a.phase.nearest_gait.empty()) {
     a.metrics.push_back(not_applicable("relative_phase", "cycles", "distance of the feet's relative phases to the nearest canonical gait"));
   } else {
@@ -288,7 +288,7 @@ void compare_with_source(ClipAnalysis& target, const ClipAnalysis& source, doubl
     return m ? m->value : 0.0;
   };
   const std::optional<double> correlation =
-      contact_correlation(target.contact, target.foot_places, target.frame_time_s, stride_hz(target), source.contact,
+      metrics::contact_correlation(target.contact, target.foot_places, target.frame_time_s, stride_hz(target), source.contact,
                           source.foot_places, source.frame_time_s, stride_hz(source));
   const std::string what = "best mean correlation of matching feet's contacts (same side, same place from the back) "
                            "over a lag, on stride-normalised time";
@@ -299,4 +299,4 @@ void compare_with_source(ClipAnalysis& target, const ClipAnalysis& source, doubl
   for (const Metric& metric : target.metrics) target.verdict = std::max(target.verdict, metric.verdict);
 }
 
-}  // namespace puppetry::metrics
+}  // namespace puppetry::validate

@@ -1,9 +1,9 @@
-#include "metrics/grading.h"
+#include "validate/grading.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 
 void mark_worst(Metric& m, const std::vector<double>& series, int half) {
   if (series.empty()) return;
@@ -39,4 +39,4 @@ Metric not_applicable(const std::string& id, const std::string& unit, const std:
 
 std::string fmt_cm(double meters) { return std::to_string(static_cast<int>(std::lround(meters * 100))) + " cm"; }
 
-}  // namespace puppetry::metrics
+}  // namespace puppetry::validate

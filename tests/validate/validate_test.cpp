@@ -7,8 +7,9 @@
 #include <random>
 
 #include "../test_data.h"
-#include "metrics/plausibility.h"
-#include "metrics/report.h"
+#include "validate/plausibility.h"
+#include "validate/report.h"
+#include "validate/subject.h"
 #include "models/creature.h"
 #include "models/gait.h"
 #include "motion/bvh.h"
@@ -32,33 +33,33 @@ Subject dog_walk() {
   return s;
 }
 
-metrics::ClipAnalysis analyse(const Subject& s, const motion::Motion& m, bool simulate = false) {
-  metrics::AnalysisOptions o;
+validate::ClipAnalysis analyse(const Subject& s, const motion::Motion& m, bool simulate = false) {
+  validate::AnalysisOptions o;
   o.simulate = simulate;
-  return metrics::analyse_clip(m, models::body_spec(s.creature), s.creature.roles(), o);
+  return validate::analyse_clip(m, models::body_spec(s.creature), s.creature.roles(), o);
 }
 
-metrics::Verdict verdict_of(const metrics::ClipAnalysis& a, const std::string& id) {
-  const metrics::Metric* m = a.find(id);
+validate::Verdict verdict_of(const validate::ClipAnalysis& a, const std::string& id) {
+  const validate::Metric* m = a.find(id);
   EXPECT_NE(m, nullptr) << id;
-  return m ? m->verdict : metrics::Verdict::Pass;
+  return m ? m->verdict : validate::Verdict::Pass;
 }
 
 TEST(Plausibility, ACleanGaitPassesTheKinematicAndDynamicChecks) {
   const Subject s = dog_walk();
-  const metrics::ClipAnalysis a = analyse(s, s.motion, true);
+  const validate::ClipAnalysis a = analyse(s, s.motion, true);
   for (const char* id : {"penetration", "float", "foot_slip", "skate_ratio", "jitter", "joint_limits", "residual_force",
                          "residual_moment", "cop_support", "torque_demand", "relative_phase"}) {
-    EXPECT_EQ(verdict_of(a, id), metrics::Verdict::Pass) << id << " = " << a.find(id)->value;
+    EXPECT_EQ(verdict_of(a, id), validate::Verdict::Pass) << id << " = " << a.find(id)->value;
   }
-  EXPECT_NE(a.verdict, metrics::Verdict::Fail);
+  EXPECT_NE(a.verdict, validate::Verdict::Fail);
   EXPECT_NEAR(a.find("froude")->value, 0.15, 0.03);  // the walk's default Froude number
   ASSERT_NE(a.find("contact_f1"), nullptr);
   EXPECT_GT(a.find("contact_f1")->value, 0.8);  // the assisted rollout steps where the labels do
-  const std::string html = metrics::report_html(a, {"dog walk", "dog", ""}, s.motion, s.creature.roles());
+  const std::string html = validate::report_html(a, {"dog walk", "dog", ""}, s.motion, s.creature.roles());
   EXPECT_NE(html.find("simulated"), std::string::npos);  // the rollout's contact bands
   // Swing legs stiff, stance legs compliant: the unassisted rollout keeps the walk up.
-  EXPECT_EQ(verdict_of(a, "survival"), metrics::Verdict::Pass) << a.failure;
+  EXPECT_EQ(verdict_of(a, "survival"), validate::Verdict::Pass) << a.failure;
   EXPECT_FALSE(a.fall.fell());
 }
 
@@ -66,26 +67,26 @@ TEST(Plausibility, SlidingFeetAreFootSlip) {
   const Subject s = dog_walk();
   motion::Motion m = s.motion;
   for (int f = 0; f < m.frame_count(); ++f) m.translation(f, 0).x() += 0.15 * std::sin(2 * motion::kPi * 2 * f * m.frame_time_s);
-  EXPECT_EQ(verdict_of(analyse(s, m), "foot_slip"), metrics::Verdict::Fail);
+  EXPECT_EQ(verdict_of(analyse(s, m), "foot_slip"), validate::Verdict::Fail);
 }
 
 TEST(Plausibility, SinkingIsPenetration) {
   const Subject s = dog_walk();
-  const metrics::ClipAnalysis a = analyse(s, motion::translate(s.motion, motion::Vec3(0, -0.05, 0)));
-  EXPECT_NE(verdict_of(a, "penetration"), metrics::Verdict::Pass);
+  const validate::ClipAnalysis a = analyse(s, motion::translate(s.motion, motion::Vec3(0, -0.05, 0)));
+  EXPECT_NE(verdict_of(a, "penetration"), validate::Verdict::Pass);
   EXPECT_GT(a.find("penetration")->value, 0.045);
 }
 
 TEST(Plausibility, FloatingIsFloat) {
   const Subject s = dog_walk();
-  EXPECT_EQ(verdict_of(analyse(s, motion::translate(s.motion, motion::Vec3(0, 0.10, 0))), "float"), metrics::Verdict::Fail);
+  EXPECT_EQ(verdict_of(analyse(s, motion::translate(s.motion, motion::Vec3(0, 0.10, 0))), "float"), validate::Verdict::Fail);
 }
 
 TEST(Plausibility, ThreeTimesTooFastNeedsAHandOfGod) {
   const Subject s = dog_walk();
   motion::Motion m = s.motion;
   m.frame_time_s /= 3;
-  EXPECT_EQ(verdict_of(analyse(s, m), "residual_force"), metrics::Verdict::Fail);
+  EXPECT_EQ(verdict_of(analyse(s, m), "residual_force"), validate::Verdict::Fail);
 }
 
 // When the unassisted rollout falls, the report says when, and what the clip asked for in the
@@ -94,7 +95,7 @@ TEST(Plausibility, AFallIsExplainedByWhatTheClipAskedForBeforeIt) {
   const Subject s = dog_walk();
   motion::Motion fast = s.motion;
   fast.frame_time_s /= 3;  // three times too fast: no dog keeps this up
-  const metrics::ClipAnalysis a = analyse(s, fast, true);
+  const validate::ClipAnalysis a = analyse(s, fast, true);
   ASSERT_LT(a.survived_frames[1], a.frames - 1);
   EXPECT_EQ(a.fall.end, a.survived_frames[1]);
   EXPECT_EQ(a.fall.begin, std::max(0, a.fall.end - static_cast<int>(std::lround(0.5 / a.frame_time_s))));
@@ -109,17 +110,17 @@ TEST(Plausibility, AFallIsExplainedByWhatTheClipAskedForBeforeIt) {
   EXPECT_EQ(a.fall.fewest_feet_down, fewest);
   EXPECT_DOUBLE_EQ(a.fall.most_residual_force, most);
   EXPECT_GT(most, 0.35);  // the fast walk needs a hand of God: the fall is the motion's
-  const metrics::Metric* survival = a.find("survival");
+  const validate::Metric* survival = a.find("survival");
   ASSERT_NE(survival, nullptr);
-  EXPECT_EQ(survival->verdict, metrics::Verdict::Warn);
+  EXPECT_EQ(survival->verdict, validate::Verdict::Warn);
   EXPECT_EQ(survival->worst_end, a.fall.end);
-  const nlohmann::json j = nlohmann::json::parse(metrics::report_json(a, {"fast dog walk", "dog", ""}));
+  const nlohmann::json j = nlohmann::json::parse(validate::report_json(a, {"fast dog walk", "dog", ""}));
   const double fall_s = a.survived_frames[1] * a.frame_time_s;
   EXPECT_NEAR(j["simulation"]["unassisted_fall_s"].get<double>(), fall_s, 1e-9);
   EXPECT_DOUBLE_EQ(j["simulation"]["before_the_fall"]["most_zmp_outside_m"].get<double>(), a.fall.most_zmp_outside_m);
   EXPECT_EQ(j["simulation"]["before_the_fall"]["fewest_feet_down"], fewest);
   EXPECT_NEAR(j["metrics"]["survival"]["worst_window_s"][1].get<double>(), fall_s, 1e-9);
-  const std::string html = metrics::report_html(a, {"fast dog walk", "dog", ""}, fast, s.creature.roles());
+  const std::string html = validate::report_html(a, {"fast dog walk", "dog", ""}, fast, s.creature.roles());
   EXPECT_NE(html.find("in the half second before, the clip stands on as few as " + std::to_string(fewest) + " of 4 feet"),
             std::string::npos);
 }
@@ -130,20 +131,20 @@ TEST(Plausibility, JitterIsJitter) {
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0, 0.01);
   for (int f = 0; f < m.frame_count(); ++f) m.translation(f, 0) += motion::Vec3(noise(rng), noise(rng), noise(rng));
-  EXPECT_EQ(verdict_of(analyse(s, m), "jitter"), metrics::Verdict::Fail);
+  EXPECT_EQ(verdict_of(analyse(s, m), "jitter"), validate::Verdict::Fail);
 }
 
 TEST(Plausibility, AKneeBentBackwardsBreaksTheJointLimits) {
   const Subject s = dog_walk();
-  EXPECT_EQ(verdict_of(analyse(s, s.motion), "joint_limits"), metrics::Verdict::Pass);
+  EXPECT_EQ(verdict_of(analyse(s, s.motion), "joint_limits"), validate::Verdict::Pass);
   motion::Motion m = s.motion;
   const int knee = m.skeleton.find("LeftLeg");  // flexes −45°…150° about x in the dog's plan
   ASSERT_GE(knee, 0);
   for (int f = 0; f < m.frame_count(); ++f) {
     m.rotation(f, knee) = motion::mul(m.rotation(f, knee), motion::from_angle_axis(-100 * motion::kDegToRad, motion::Vec3::UnitX()));
   }
-  const metrics::ClipAnalysis a = analyse(s, m);
-  EXPECT_EQ(verdict_of(a, "joint_limits"), metrics::Verdict::Fail) << a.find("joint_limits")->value;
+  const validate::ClipAnalysis a = analyse(s, m);
+  EXPECT_EQ(verdict_of(a, "joint_limits"), validate::Verdict::Fail) << a.find("joint_limits")->value;
   EXPECT_NE(a.find("joint_limits")->description.find("LeftLeg"), std::string::npos) << a.find("joint_limits")->description;
 }
 
@@ -153,7 +154,7 @@ TEST(Plausibility, AStandingDogTippedOverItsLeftPawsIsOffBalance) {
   o.gait = "idle";
   o.seconds = 3;
   s.motion = models::generate_gait(s.creature, o).motion;
-  EXPECT_EQ(verdict_of(analyse(s, s.motion), "cop_support"), metrics::Verdict::Pass);
+  EXPECT_EQ(verdict_of(analyse(s, s.motion), "cop_support"), validate::Verdict::Pass);
   // A rigid roll of 30° about the line under the left paws: a statue that must fall.
   const motion::Poses poses = motion::forward_kinematics(s.motion);
   const std::vector<int> feet = s.creature.roles().feet();
@@ -164,8 +165,8 @@ TEST(Plausibility, AStandingDogTippedOverItsLeftPawsIsOffBalance) {
     m.translation(f, 0) = pivot + motion::rotate(roll, m.translation(f, 0) - pivot);
     m.rotation(f, 0) = motion::mul(roll, m.rotation(f, 0));
   }
-  const metrics::ClipAnalysis a = analyse(s, m);
-  EXPECT_EQ(verdict_of(a, "cop_support"), metrics::Verdict::Fail) << a.find("cop_support")->value;
+  const validate::ClipAnalysis a = analyse(s, m);
+  EXPECT_EQ(verdict_of(a, "cop_support"), validate::Verdict::Fail) << a.find("cop_support")->value;
 }
 
 TEST(Plausibility, ARunsFlightsAreBallisticAndInSlowMotionTheyAreNot) {
@@ -174,38 +175,38 @@ TEST(Plausibility, ARunsFlightsAreBallisticAndInSlowMotionTheyAreNot) {
   o.gait = "run";
   o.seconds = 6;
   s.motion = models::generate_gait(s.creature, o).motion;
-  const metrics::ClipAnalysis run = analyse(s, s.motion);
+  const validate::ClipAnalysis run = analyse(s, s.motion);
   ASSERT_TRUE(run.find("flight_consistency")->applicable);
   EXPECT_LT(run.find("flight_consistency")->value, 2.0);
   // Half speed: each flight lasts twice as long for the same rise and fall, so it falls at g/4.
   motion::Motion slow = s.motion;
   slow.frame_time_s *= 2;
-  const metrics::ClipAnalysis a = analyse(s, slow);
+  const validate::ClipAnalysis a = analyse(s, slow);
   ASSERT_TRUE(a.find("flight_consistency")->applicable);
   EXPECT_GT(a.find("flight_consistency")->value, 0.5 * 9.81);
-  EXPECT_EQ(verdict_of(a, "flight_consistency"), metrics::Verdict::Fail) << a.find("flight_consistency")->value;
+  EXPECT_EQ(verdict_of(a, "flight_consistency"), validate::Verdict::Fail) << a.find("flight_consistency")->value;
 }
 
 TEST(Plausibility, ReportsCarryEveryMetricAndTheSourceValues) {
   const Subject s = dog_walk();
-  metrics::ClipAnalysis a = analyse(s, s.motion);
+  validate::ClipAnalysis a = analyse(s, s.motion);
   const models::Creature human = models::load_creature("human");
   models::GaitOptions o;
   o.seconds = 6;
   o.froude = 0.15;
   const motion::Motion walk = models::generate_gait(human, o).motion;
-  metrics::AnalysisOptions no_sim;
+  validate::AnalysisOptions no_sim;
   no_sim.simulate = false;
-  const metrics::ClipAnalysis source = metrics::analyse_clip(walk, models::body_spec(human), human.roles(), no_sim);
-  metrics::compare_with_source(a, source, s.creature.leg_length_m, human.leg_length_m);
+  const validate::ClipAnalysis source = validate::analyse_clip(walk, models::body_spec(human), human.roles(), no_sim);
+  validate::compare_with_source(a, source, s.creature.leg_length_m, human.leg_length_m);
   // Same Froude number, stride frequencies in the Froude ratio: both comparisons pass.
-  EXPECT_EQ(verdict_of(a, "stride_frequency_ratio"), metrics::Verdict::Pass) << a.find("stride_frequency_ratio")->value;
-  EXPECT_EQ(verdict_of(a, "speed_ratio"), metrics::Verdict::Pass) << a.find("speed_ratio")->value;
-  EXPECT_EQ(verdict_of(a, "contact_correlation"), metrics::Verdict::Pass) << a.find("contact_correlation")->value;
+  EXPECT_EQ(verdict_of(a, "stride_frequency_ratio"), validate::Verdict::Pass) << a.find("stride_frequency_ratio")->value;
+  EXPECT_EQ(verdict_of(a, "speed_ratio"), validate::Verdict::Pass) << a.find("speed_ratio")->value;
+  EXPECT_EQ(verdict_of(a, "contact_correlation"), validate::Verdict::Pass) << a.find("contact_correlation")->value;
   EXPECT_EQ(a.phase.nearest_gait, "lateral-sequence walk");
   ASSERT_TRUE(a.source_phase);
   EXPECT_EQ(a.source_phase->nearest_gait, "walk or run");
-  const nlohmann::json j = nlohmann::json::parse(metrics::report_json(a, {"dog walk", "dog", "human walk"}));
+  const nlohmann::json j = nlohmann::json::parse(validate::report_json(a, {"dog walk", "dog", "human walk"}));
   // Every stable id but the simulation's (this analysis skips the rollouts).
   for (const char* id : {"penetration", "float", "foot_slip", "skate_ratio", "jitter", "joint_limits", "residual_force",
                          "residual_moment", "friction_demand", "cop_support", "torque_demand", "flight_consistency",
@@ -218,7 +219,7 @@ TEST(Plausibility, ReportsCarryEveryMetricAndTheSourceValues) {
   EXPECT_EQ(j["metrics"]["contact_correlation"]["warn_below"], 0.6);
   EXPECT_TRUE(j["metrics"]["penetration"]["source_value"].is_number());
   EXPECT_EQ(j["source"], "human walk");
-  const std::string html = metrics::report_html(a, {"dog walk", "dog", "human walk"}, s.motion, s.creature.roles());
+  const std::string html = validate::report_html(a, {"dog walk", "dog", "human walk"}, s.motion, s.creature.roles());
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("residual_force"), std::string::npos);
   // The phase clocks of clip and source, each naming its nearest gait.
@@ -234,10 +235,10 @@ TEST(Plausibility, ATurningWalkKeepsItsSpeed) {
   o.seconds = 12;
   o.yaw_rate_rad_s = 30 * motion::kPi / 180;  // a full circle in 12 s
   const models::GaitResult g = models::generate_gait(human, o);
-  metrics::AnalysisOptions no_sim;
+  validate::AnalysisOptions no_sim;
   no_sim.simulate = false;
   no_sim.froude_leg_m = human.leg_length_m;  // as validate does with --creature
-  const metrics::ClipAnalysis a = metrics::analyse_clip(g.motion, models::body_spec(human), human.roles(), no_sim);
+  const validate::ClipAnalysis a = validate::analyse_clip(g.motion, models::body_spec(human), human.roles(), no_sim);
   EXPECT_NEAR(a.find("froude")->value, g.summary.froude, 0.05 * g.summary.froude);
 }
 
@@ -254,13 +255,13 @@ TEST(Plausibility, AToeTipAheadOfTheToeIsNotASlidingSole) {
     if (m.skeleton.end_sites_of(foot).empty()) m.skeleton.end_sites.push_back({foot, motion::Vec3(0, 0, 0.10)}), ++tips;
   }
   ASSERT_EQ(tips, 2);
-  metrics::AnalysisOptions no_sim;
+  validate::AnalysisOptions no_sim;
   no_sim.simulate = false;
-  const metrics::ClipAnalysis a = metrics::analyse_clip(m, models::body_spec(human), human.roles(), no_sim);
-  EXPECT_EQ(verdict_of(a, "foot_slip"), metrics::Verdict::Pass) << a.find("foot_slip")->value;
+  const validate::ClipAnalysis a = validate::analyse_clip(m, models::body_spec(human), human.roles(), no_sim);
+  EXPECT_EQ(verdict_of(a, "foot_slip"), validate::Verdict::Pass) << a.find("foot_slip")->value;
   // … while the same walk sliding its feet still slips.
   for (int f = 0; f < m.frame_count(); ++f) m.translation(f, 0).z() += 0.15 * std::sin(2 * motion::kPi * 2 * f * m.frame_time_s);
-  EXPECT_NE(verdict_of(metrics::analyse_clip(m, models::body_spec(human), human.roles(), no_sim), "foot_slip"), metrics::Verdict::Pass);
+  EXPECT_NE(verdict_of(validate::analyse_clip(m, models::body_spec(human), human.roles(), no_sim), "foot_slip"), validate::Verdict::Pass);
 }
 
 // The MANN walk with its floor wrong over its middle fifth (ramped in and out over 0.25 s), read
@@ -268,16 +269,16 @@ TEST(Plausibility, AToeTipAheadOfTheToeIsNotASlidingSole) {
 // it floats.
 TEST(PlausibilityShared, AFloorWrongOverPartOfTheClipIsCaught) {
   REQUIRE_SHARED_DATA();
-  motion::Motion walk = motion::normalise(motion::read_bvh(test::shared_file("mann-dog/bvh/D1_047z_KAN01_004.bvh")));
-  const motion::Roles roles = motion::detect_roles(walk);
-  walk = motion::rest_from_frame(walk, 0);
-  motion::stand_at_origin(walk.skeleton);
-  const models::BodySpec spec = models::body_spec(walk.skeleton, roles);
-  metrics::AnalysisOptions no_sim;
+  const validate::Subject s =
+      validate::subject_of(motion::normalise(motion::read_bvh(test::shared_file("mann-dog/bvh/D1_047z_KAN01_004.bvh"))), "", "walk");
+  const motion::Motion& walk = s.motion;
+  const motion::Roles& roles = s.roles;
+  const models::BodySpec& spec = s.spec;
+  validate::AnalysisOptions no_sim;
   no_sim.simulate = false;
-  const metrics::ClipAnalysis clean = metrics::analyse_clip(walk, spec, roles, no_sim);
-  EXPECT_EQ(verdict_of(clean, "penetration"), metrics::Verdict::Pass);
-  EXPECT_EQ(verdict_of(clean, "float"), metrics::Verdict::Pass) << clean.find("float")->value;
+  const validate::ClipAnalysis clean = validate::analyse_clip(walk, spec, roles, no_sim);
+  EXPECT_EQ(verdict_of(clean, "penetration"), validate::Verdict::Pass);
+  EXPECT_EQ(verdict_of(clean, "float"), validate::Verdict::Pass) << clean.find("float")->value;
   const int frames = walk.frame_count(), ramp = static_cast<int>(0.25 / walk.frame_time_s);
   for (double shift_m : {-0.08, 0.10}) {
     SCOPED_TRACE(shift_m);
@@ -290,8 +291,8 @@ TEST(PlausibilityShared, AFloorWrongOverPartOfTheClipIsCaught) {
     as_file.unit = motion::LengthUnit::Meter;
     as_file.up = motion::UpAxis{};
     m = motion::normalise(m, as_file);
-    const metrics::ClipAnalysis a = metrics::analyse_clip(m, spec, roles, no_sim);
-    const bool caught = verdict_of(a, "float") != metrics::Verdict::Pass || verdict_of(a, "penetration") != metrics::Verdict::Pass;
+    const validate::ClipAnalysis a = validate::analyse_clip(m, spec, roles, no_sim);
+    const bool caught = verdict_of(a, "float") != validate::Verdict::Pass || verdict_of(a, "penetration") != validate::Verdict::Pass;
     EXPECT_TRUE(caught) << "float " << a.find("float")->value << ", penetration " << a.find("penetration")->value;
     if (shift_m > 0) EXPECT_GT(a.find("float")->value, 0.08);
   }
@@ -304,22 +305,19 @@ TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
   ASSERT_GE(files.size(), 18u);
   for (const std::string& path : files) {
     SCOPED_TRACE(path);
-    motion::Motion m = motion::normalise(motion::read_bvh(path));
-    m = motion::crop(m, motion::leading_jump_frames(m), m.frame_count());  // as validate does (CMU's T-pose)
-    const motion::Roles roles = motion::detect_roles(m);
-    // Rest the skeleton on its first frame so its body stands (MANN's zero pose lies flat).
-    m = motion::rest_from_frame(m, 0);
-    motion::stand_at_origin(m.skeleton);
-    const metrics::ClipAnalysis a = metrics::analyse_clip(m, models::body_spec(m.skeleton, roles), roles);
+    // As validate reads it: normalised, its jump frames cut, its body derived standing.
+    const validate::Subject s = validate::subject_of(motion::normalise(motion::read_bvh(path)), "", path);
+    const motion::Motion& m = s.motion;
+    const validate::ClipAnalysis a = validate::analyse_clip(m, s.spec, s.roles);
     if (path.find("D1_ex04") != std::string::npos) {
       // Not possible as captured: the dog rears up and stays 13 cm or more clear of the floor for
       // over a second (2.0–3.5 s), held up by something the capture does not show.
-      EXPECT_EQ(verdict_of(a, "float"), metrics::Verdict::Fail) << a.find("float")->value;
+      EXPECT_EQ(verdict_of(a, "float"), validate::Verdict::Fail) << a.find("float")->value;
       EXPECT_GE(a.find("float")->worst_begin * m.frame_time_s, 1.8);
       EXPECT_LE(a.find("float")->worst_end * m.frame_time_s, 3.8);
       continue;
     }
-    EXPECT_NE(a.verdict, metrics::Verdict::Fail) << metrics::report_json(a, {path, "", ""});
+    EXPECT_NE(a.verdict, validate::Verdict::Fail) << validate::report_json(a, {path, "", ""});
   }
 }
 

@@ -1,12 +1,12 @@
 // Metrics of the body against the floor and its own limits: joint ranges, balance (the
 // zero-moment point against the support polygon) and ballistic flight.
 #pragma once
-#include "metrics/plausibility.h"
+#include "validate/plausibility.h"
 #include "motion/fk.h"
 #include "sim/dynamics.h"
 #include "sim/replay.h"
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 
 // `joint_limits`: the share of frames with a hinge over 2° beyond the plan's range.
 Metric joint_limits_metric(const sim::ReplayTrace& replay, const motion::Skeleton& skeleton, int half_window);
@@ -21,4 +21,4 @@ Metric float_metric(const motion::Motion& motion, const motion::Poses& poses, co
 Metric flight_metric(const motion::Motion& motion, const motion::Poses& poses, const models::BodySpec& spec,
                      const sim::ReplayTrace& replay, const sim::InverseDynamicsTrace& id, double leg_m, int half_window);
 
-}  // namespace puppetry::metrics
+}  // namespace puppetry::validate

@@ -1,12 +1,12 @@
-#include "metrics/body_metrics.h"
+#include "validate/body_metrics.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "metrics/grading.h"
+#include "validate/grading.h"
 #include "motion/stats.h"
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 
 namespace {
 constexpr double kG = 9.81;
@@ -142,4 +142,4 @@ Metric flight_metric(const motion::Motion& motion, const motion::Poses& poses, c
   return flight;
 }
 
-}  // namespace puppetry::metrics
+}  // namespace puppetry::validate

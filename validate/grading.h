@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "metrics/plausibility.h"
+#include "validate/plausibility.h"
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 
 // Lower is better: a value over `warn` warns, over `fail` fails (0: no such threshold).
 Metric graded(const std::string& id, const std::string& unit, const std::string& description, double value, double warn,
@@ -21,4 +21,4 @@ void mark_worst(Metric& metric, const std::vector<double>& series, int half);
 
 std::string fmt_cm(double meters);  // "8 cm"
 
-}  // namespace puppetry::metrics
+}  // namespace puppetry::validate

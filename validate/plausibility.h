@@ -12,7 +12,7 @@
 #include "motion/roles.h"
 #include "sim/search.h"
 
-namespace puppetry::metrics {
+namespace puppetry::validate {
 
 enum class Verdict { Pass, Warn, Fail };
 const char* verdict_name(Verdict v);  // "pass", "warn", "fail"
@@ -62,9 +62,9 @@ struct ClipAnalysis {
   std::vector<uint8_t> contact;            // [frame * feet + foot], the motion core's labels
   std::vector<uint8_t> sim_contact;        // [frame * feet + foot], soles touching in the kinematic replay
   std::vector<uint8_t> rollout_contact;    // [frame * feet + foot], soles pushing on the floor, assisted rollout
-  std::vector<FootPlace> foot_places;      // per foot
-  GaitPhase phase;                         // from the contact labels
-  std::optional<GaitPhase> source_phase;   // the source's, when compared with one
+  std::vector<metrics::FootPlace> foot_places;      // per foot
+  metrics::GaitPhase phase;                         // from the contact labels
+  std::optional<metrics::GaitPhase> source_phase;   // the source's, when compared with one
   std::vector<std::string> source_foot_names;
   std::vector<double> residual_force;      // per frame, × m·g
   std::vector<double> tracking_error_m;    // per frame, assisted rollout
@@ -98,4 +98,4 @@ ClipAnalysis analyse_clip(const motion::Motion& motion, const models::BodySpec& 
 // Froude prediction, speed ratio, contact correlation) to `target`.
 void compare_with_source(ClipAnalysis& target, const ClipAnalysis& source, double target_leg_m, double source_leg_m);
 
-}  // namespace puppetry::metrics
+}  // namespace puppetry::validate
