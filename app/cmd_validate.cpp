@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "validate/metric_table.h"
 #include "validate/plausibility.h"
 #include "validate/report.h"
 #include "models/creature.h"
@@ -116,7 +117,9 @@ Runner add_validate_command(CLI::App& app) {
   cmd->add_option("--source", o->source, "The motion this one was retargeted from: compared metric by metric");
   cmd->add_option("--creature", o->creature, "The clip's creature (human, dog, hexapod or a .toml); default: derived from the clip");
   cmd->add_option("--source-creature", o->source_creature, "The source's creature; default: derived from the source");
-  cmd->add_option("-o,--output", o->output, "Output folder")->required();
+  cmd->add_option("-o,--output", o->output, "Output folder (required to validate)");
+  auto list = std::make_shared<bool>(false);
+  cmd->add_flag("--list-metrics", *list, "Print every metric (id, unit, thresholds, what it measures) as a Markdown table");
   cmd->add_flag("--no-sim", o->no_sim, "Skip the forward tracking rollouts (kinematic and inverse-dynamics metrics only)");
   cmd->add_flag("--search", o->search,
                 "Where plain tracking falls, search for corrections to the servo targets that keep the creature up "
@@ -125,8 +128,13 @@ Runner add_validate_command(CLI::App& app) {
   cmd->add_flag("--canonical", o->input_canonical,
                 "The clip is Puppetry's own output (meters, Y-up, its floor at zero): read as it is (the source is still detected)");
   o->frame.add_to(*cmd);
-  return [o]() {
+  return [o, list]() {
+    if (*list) {
+      std::printf("%s", validate::metric_table_markdown().c_str());
+      return kExitOk;
+    }
     if (o->input.empty() == o->batch.empty()) throw motion::Error("give a clip or --batch FOLDER");
+    if (o->output.empty()) throw motion::Error("--output: give the folder for the report");
     if (o->input.empty()) {
       o->batch_mode = true;
       std::vector<std::string> files;

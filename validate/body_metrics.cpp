@@ -18,7 +18,7 @@ constexpr double kFloatWindow_s = 1.0;         // nothing stays in the air this 
 
 Metric joint_limits_metric(const sim::ReplayTrace& replay, const motion::Skeleton& skeleton, int half_window) {
   if (replay.limited_hinges == 0) {
-    return not_applicable("joint_limits", "", "fraction of frames with a hinge over 2° beyond its range (no limits)");
+    return not_applicable("joint_limits", "no limits");
   }
   std::vector<int> over_by_joint(skeleton.joint_count(), 0);
   int over = 0;
@@ -28,9 +28,8 @@ Metric joint_limits_metric(const sim::ReplayTrace& replay, const motion::Skeleto
     if (replay.limit_joint[f] >= 0) ++over_by_joint[replay.limit_joint[f]];
   }
   const int most = static_cast<int>(std::max_element(over_by_joint.begin(), over_by_joint.end()) - over_by_joint.begin());
-  Metric limits = graded("joint_limits", "", "fraction of frames with a hinge over 2° beyond its range" +
-                                                 (over ? " (most often " + skeleton.joints[most].name + ")" : std::string()),
-                         static_cast<double>(over) / replay.frames, 0.01, 0.1);
+  Metric limits = grade("joint_limits", static_cast<double>(over) / replay.frames, 1,
+                         over ? "most often " + skeleton.joints[most].name : std::string());
   mark_worst(limits, replay.limit_excess_rad, half_window);
   return limits;
 }
@@ -48,11 +47,9 @@ Metric cop_support_metric(const sim::InverseDynamicsTrace& id, const sim::Replay
     unsupported += outside[f] > support_margin_m;
   }
   if (supported == 0) {
-    return not_applicable("cop_support", "", "fraction of stance frames whose zero-moment point is outside the support polygon");
+    return not_applicable("cop_support", "no stance frames");
   }
-  Metric cop = graded("cop_support", "", "fraction of stance frames whose zero-moment point is more than " +
-                                             fmt_cm(support_margin_m) + " outside the planted soles' polygon",
-                      static_cast<double>(unsupported) / supported, 0.25, 0.8);
+  Metric cop = grade("cop_support", static_cast<double>(unsupported) / supported, 1, "0.2·leg = " + fmt_cm(support_margin_m));
   mark_worst(cop, outside, half_window);
   return cop;
 }
@@ -82,7 +79,7 @@ Metric float_metric(const motion::Motion& motion, const motion::Poses& poses, co
     series[f] = std::max(0.0, y);
     worst = std::max(worst, series[f]);
   }
-  Metric m = graded("float", "m", "highest the body's lowest point stays above the floor through a whole second", worst, 0.03, 0.08);
+  Metric m = grade("float", worst);
   mark_worst(m, series, half_window);
   return m;
 }
@@ -132,12 +129,9 @@ Metric flight_metric(const motion::Motion& motion, const motion::Poses& poses, c
     f = std::max(e, f + 1);
   }
   if (flight_accel.empty()) {
-    return not_applicable("flight_consistency", "m/s²", "median ‖c̈ − g‖ of the centre of mass in flight (no flight)");
+    return not_applicable("flight_consistency", "no flight");
   }
-  Metric flight = graded("flight_consistency", "m/s²",
-                         "median ‖c̈ − g‖ of the centre of mass while every foot moves, " + fmt_cm(clear_m) +
-                             " or more above its stance height",
-                         motion::percentile(flight_accel, 0.5), 2.0, 7.0);
+  Metric flight = grade("flight_consistency", motion::percentile(flight_accel, 0.5), 1, fmt_cm(clear_m) + " or more above it");
   mark_worst(flight, flight_series, half_window);
   return flight;
 }

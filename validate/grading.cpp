@@ -1,5 +1,7 @@
 #include "validate/grading.h"
 
+#include "validate/metric_table.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -12,30 +14,49 @@ void mark_worst(Metric& m, const std::vector<double>& series, int half) {
   m.worst_end = std::min(static_cast<int>(series.size()) - 1, worst + half);
 }
 
-Metric graded(const std::string& id, const std::string& unit, const std::string& description, double value, double warn,
-              double fail) {
+namespace {
+
+Metric from_table(const std::string& id, const std::string& detail) {
+  const MetricSpec& spec = metric_spec(id);
   Metric m;
-  m.id = id, m.unit = unit, m.description = description, m.value = value, m.warn = warn, m.fail = fail;
-  if (fail > 0 && value > fail) m.verdict = Verdict::Fail;
-  else if (warn > 0 && value > warn) m.verdict = Verdict::Warn;
+  m.id = id, m.unit = spec.unit;
+  m.description = spec.description + (detail.empty() ? std::string() : " (" + detail + ")");
   return m;
 }
 
-Metric graded_below(const std::string& id, const std::string& unit, const std::string& description, double value, double warn,
-                    double fail) {
-  Metric m = graded(id, unit, description, value, 0, 0);
-  m.warn = warn, m.fail = fail, m.below = true;
-  if (fail > 0 && value < fail) m.verdict = Verdict::Fail;
-  else if (warn > 0 && value < warn) m.verdict = Verdict::Warn;
+}  // namespace
+
+Metric grade(const std::string& id, double value, double scale, const std::string& detail) {
+  const MetricSpec& spec = metric_spec(id);
+  Metric m = from_table(id, detail);
+  m.value = value;
+  switch (spec.grading) {
+    case Grading::Above:
+      m.warn = spec.warn * scale, m.fail = spec.fail * scale;
+      if (m.fail > 0 && value > m.fail) m.verdict = Verdict::Fail;
+      else if (m.warn > 0 && value > m.warn) m.verdict = Verdict::Warn;
+      break;
+    case Grading::Below:
+      m.warn = spec.warn * scale, m.fail = spec.fail * scale, m.below = true;
+      if (m.fail > 0 && value < m.fail) m.verdict = Verdict::Fail;
+      else if (m.warn > 0 && value < m.warn) m.verdict = Verdict::Warn;
+      break;
+    case Grading::Band: {
+      const double off = std::abs(std::log(std::max(value, 1e-9)));
+      m.verdict = off > std::log(spec.fail) ? Verdict::Fail : off > std::log(spec.warn) ? Verdict::Warn : Verdict::Pass;
+      break;
+    }
+    case Grading::Info:
+      break;
+  }
   return m;
 }
 
-Metric not_applicable(const std::string& id, const std::string& unit, const std::string& description) {
-  Metric m = graded(id, unit, description, 0, 0, 0);
+Metric not_applicable(const std::string& id, const std::string& detail) {
+  Metric m = from_table(id, detail);
   m.applicable = false;
   return m;
 }
-
 
 std::string fmt_cm(double meters) { return std::to_string(static_cast<int>(std::lround(meters * 100))) + " cm"; }
 

@@ -8,14 +8,12 @@
 
 namespace puppetry::validate {
 
-// Lower is better: a value over `warn` warns, over `fail` fails (0: no such threshold).
-Metric graded(const std::string& id, const std::string& unit, const std::string& description, double value, double warn,
-              double fail);
-// Higher is better: a value under `warn` warns, under `fail` fails.
-Metric graded_below(const std::string& id, const std::string& unit, const std::string& description, double value, double warn,
-                    double fail);
+// The table's metric `id` (validate/metric_table.h) measured at `value`, graded by its thresholds
+// × `scale` (the body's leg or √(g·leg) where the table says so); `detail` (may be empty) is added
+// to its description in parentheses.
+Metric grade(const std::string& id, double value, double scale = 1, const std::string& detail = "");
 // Nothing to measure in this clip: reported, never graded.
-Metric not_applicable(const std::string& id, const std::string& unit, const std::string& description);
+Metric not_applicable(const std::string& id, const std::string& detail = "");
 // The window of ±`half` frames around the worst (largest) frame of a per-frame series.
 void mark_worst(Metric& metric, const std::vector<double>& series, int half);
 

@@ -5,15 +5,19 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
+#include <stdexcept>
 
 #include "../test_data.h"
 #include "validate/plausibility.h"
+#include "validate/metric_table.h"
 #include "validate/report.h"
 #include "validate/subject.h"
 #include "models/creature.h"
 #include "models/gait.h"
 #include "motion/bvh.h"
 #include "motion/edit.h"
+#include "motion/file_io.h"
 #include "motion/fk.h"
 #include "motion/normalise.h"
 
@@ -296,6 +300,34 @@ TEST(PlausibilityShared, AFloorWrongOverPartOfTheClipIsCaught) {
     EXPECT_TRUE(caught) << "float " << a.find("float")->value << ", penetration " << a.find("penetration")->value;
     if (shift_m > 0) EXPECT_GT(a.find("float")->value, 0.08);
   }
+}
+
+// One table makes the README's metric table, `validate --list-metrics` and the reports' units,
+// thresholds and descriptions.
+TEST(MetricTable, TheReadmeAndTheReportsComeFromIt) {
+  const std::string readme = motion::read_file(std::string(PUPPETRY_SOURCE_DIR) + "/README.md");
+  const std::string begin = "<!-- metric-table: begin -->\n", end = "<!-- metric-table: end -->";
+  const size_t b = readme.find(begin), e = readme.find(end);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(e, std::string::npos);
+  EXPECT_EQ(readme.substr(b + begin.size(), e - b - begin.size()), validate::metric_table_markdown())
+      << "regenerate the README's table with `puppetry validate --list-metrics`";
+  const Subject s = dog_walk();
+  const validate::ClipAnalysis a = analyse(s, s.motion, true);
+  std::set<std::string> ids;
+  for (const validate::MetricSpec& spec : validate::metric_table()) ids.insert(spec.id);
+  for (const validate::Metric& m : a.metrics) {
+    SCOPED_TRACE(m.id);
+    ASSERT_TRUE(ids.count(m.id));
+    const validate::MetricSpec& spec = validate::metric_spec(m.id);
+    EXPECT_EQ(m.unit, spec.unit);
+    EXPECT_EQ(m.description.rfind(spec.description, 0), 0u) << m.description;
+    if (m.applicable && spec.grading == validate::Grading::Above && !*spec.scale) {
+      EXPECT_DOUBLE_EQ(m.warn, spec.warn);
+      EXPECT_DOUBLE_EQ(m.fail, spec.fail);
+    }
+  }
+  EXPECT_THROW(validate::metric_spec("no_such_metric"), std::out_of_range);
 }
 
 TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
