@@ -23,3 +23,8 @@ if(TARGET puppetry_retarget)
   target_compile_options(bench_neural PRIVATE -Wno-pedantic -Wno-unused-parameter)
   target_compile_definitions(bench_neural PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+find_package(Threads REQUIRED)
+add_executable(bench_witness bench_witness.cpp)
+target_link_libraries(bench_witness PRIVATE puppetry::validate Threads::Threads)
+target_compile_definitions(bench_witness PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,5 @@
 find_package(nlohmann_json 3 REQUIRED)
-add_library(puppetry_validate body_metrics.cpp grading.cpp metric_table.cpp plausibility.cpp report.cpp subject.cpp)
+add_library(puppetry_validate body_metrics.cpp corruption.cpp grading.cpp metric_table.cpp plausibility.cpp report.cpp subject.cpp)
 add_library(puppetry::validate ALIAS puppetry_validate)
 set_target_properties(puppetry_validate PROPERTIES EXPORT_NAME validate OUTPUT_NAME puppetry_validate)
 target_include_directories(puppetry_validate PUBLIC

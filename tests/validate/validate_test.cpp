@@ -10,6 +10,7 @@
 
 #include "../test_data.h"
 #include "validate/plausibility.h"
+#include "validate/corruption.h"
 #include "validate/metric_table.h"
 #include "validate/report.h"
 #include "validate/subject.h"
@@ -299,6 +300,32 @@ TEST(PlausibilityShared, AFloorWrongOverPartOfTheClipIsCaught) {
     const bool caught = verdict_of(a, "float") != validate::Verdict::Pass || verdict_of(a, "penetration") != validate::Verdict::Pass;
     EXPECT_TRUE(caught) << "float " << a.find("float")->value << ", penetration " << a.find("penetration")->value;
     if (shift_m > 0) EXPECT_GT(a.find("float")->value, 0.08);
+  }
+}
+
+// The corruption set (validate/corruption.h) on a walking dog and human, without the rollouts:
+// every kind is caught by a metric that names it.
+TEST(Corruptions, EachIsCaughtByTheMetricThatNamesIt) {
+  for (const char* creature : {"dog", "human"}) {
+    const models::Creature c = models::load_creature(creature);
+    models::GaitOptions o;
+    o.seconds = 6;
+    const motion::Motion walk = models::generate_gait(c, o).motion;
+    for (const validate::CorruptionKind& k : validate::corruption_kinds()) {
+      SCOPED_TRACE(std::string(creature) + ": " + k.name);
+      validate::AnalysisOptions no_sim;
+      no_sim.simulate = false;
+      no_sim.froude_leg_m = c.leg_length_m;
+      const validate::ClipAnalysis clean = validate::analyse_clip(walk, models::body_spec(c), c.roles(), no_sim);
+      const validate::ClipAnalysis broken =
+          validate::analyse_clip(validate::corrupt(walk, c.roles(), c.leg_length_m, k.kind), models::body_spec(c), c.roles(), no_sim);
+      // Graded worse than the clean walk by one of its metrics (the human's clean walk already
+      // warns on jitter: its broken twin fails).
+      bool caught = false;
+      for (const std::string& id : k.caught_by) caught = caught || verdict_of(broken, id) > verdict_of(clean, id);
+      EXPECT_TRUE(caught);
+      EXPECT_GT(broken.verdict, validate::Verdict::Pass);
+    }
   }
 }
 
