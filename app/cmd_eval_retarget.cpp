@@ -72,7 +72,6 @@ transfer::RealismSet species_set(const std::vector<std::string>& files, double f
   return transfer::realism_set(clips, fps);
 }
 
-
 Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 }  // namespace

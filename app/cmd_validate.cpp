@@ -1,12 +1,12 @@
 // puppetry validate: could this motion really happen? Metrics with verdicts, report.json and
 // report.html, for one clip (against its source when given) or a whole folder.
 #include <algorithm>
-#include <cmath>
 #include <atomic>
-#include <mutex>
-#include <thread>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 
 #include "commands.h"
 #include "validate/metric_table.h"

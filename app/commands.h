@@ -62,6 +62,8 @@ bool is_autoencoder_command(const std::string& name);
 bool needs_autoencoder_binary(int argc, char** argv);
 // Replaces this process by puppetry-ae with the same arguments; returns only on failure (status 1).
 int run_autoencoder_binary(int argc, char** argv);
+// `name` in this binary's folder (from /proc/self/exe, else from `argv0`).
+std::string sibling_binary(const std::string& name, const char* argv0 = "");
 
 // Writes a stick-figure strip (SVG) of a canonical motion with its contact labels.
 void write_strip(const std::string& path, const motion::Motion& motion, const motion::Roles& roles, const std::string& title,
@@ -76,7 +78,7 @@ std::string builtin_creature(const std::string& spec);
 // The models folder of the neural methods: `given`, else $PUPPETRY_MODELS, else "models".
 std::string models_dir(const std::string& given);
 
-// --unit and --up, shared by the commands that normalise.
+// --unit, --up and --floor, shared by the commands that normalise.
 struct FrameOptions {
   std::string unit, up, floor = "detect";
   void add_to(CLI::App& command);

@@ -56,10 +56,14 @@ bool needs_autoencoder_binary(int argc, char** argv) {
   return false;
 }
 
-int run_autoencoder_binary(int argc, char** argv) {
+std::string sibling_binary(const std::string& name, const char* argv0) {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::string helper = (ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) / "puppetry-ae";
+  return (ec ? std::filesystem::path(argv0).parent_path() : self.parent_path()) / name;
+}
+
+int run_autoencoder_binary(int argc, char** argv) {
+  const std::string helper = sibling_binary("puppetry-ae", argv[0]);
   std::vector<char*> args(argv, argv + argc);
   args.push_back(nullptr);
   ::execv(helper.c_str(), args.data());

@@ -24,9 +24,7 @@ double ValidationOutcome::value(const std::string& id) const {
 }
 
 ValidationOutcome validate_in_child(const ValidateRequest& r, const std::string& input, const std::string& out_dir) {
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::string puppetry = (ec ? std::filesystem::current_path() : self.parent_path()) / "puppetry";
+  const std::string puppetry = sibling_binary("puppetry");
   std::vector<std::string> args = {puppetry, "validate", input, "-o", out_dir};
   auto add = [&](const char* flag, const std::string& value) {
     if (!value.empty()) args.push_back(flag), args.push_back(value);

@@ -26,5 +26,6 @@ endif()
 
 find_package(Threads REQUIRED)
 add_executable(bench_witness bench_witness.cpp)
-target_link_libraries(bench_witness PRIVATE puppetry::validate Threads::Threads)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(bench_witness PRIVATE puppetry::validate nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(bench_witness PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,17 +10,19 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "bench_data.h"
 #include "models/creature.h"
 #include "models/gait.h"
 #include "motion/bvh.h"
+#include "motion/file_io.h"
 #include "motion/normalise.h"
 #include "validate/corruption.h"
 #include "validate/plausibility.h"
@@ -117,7 +119,8 @@ int main(int argc, char** argv) {
       o.simulate = simulate;
       o.froude_leg_m = c.subject.leg_m;
       const auto start = std::chrono::steady_clock::now();
-      Row r{c.name, c.kind};
+      Row r;
+      r.name = c.name, r.kind = c.kind;
       try {
         const validate::ClipAnalysis a = validate::analyse_clip(c.subject.motion, c.subject.spec, c.subject.roles, o);
         r.verdict = validate::verdict_name(a.verdict);
@@ -165,10 +168,11 @@ int main(int argc, char** argv) {
     double mean_surv = 0;
     for (double s : surv) mean_surv += s / surv.size();
     std::sort(assist.begin(), assist.end());
-    std::printf("| %s | %zu | %d / %d / %d | %s | %s | %s |\n", kind.c_str(), list.size(), p, w, f,
-                kind == "clean" ? "—" : (std::to_string(caught) + "/" + std::to_string(measurable)).c_str(),
-                surv.empty() ? "—" : (std::to_string(mean_surv).substr(0, 4)).c_str(),
-                assist.empty() ? "—" : std::to_string(assist[assist.size() / 2]).substr(0, 4).c_str());
+    char caught_text[32] = "—", surv_text[16] = "—", assist_text[16] = "—";
+    if (kind != "clean") std::snprintf(caught_text, sizeof caught_text, "%d/%d", caught, measurable);
+    if (!surv.empty()) std::snprintf(surv_text, sizeof surv_text, "%.2f", mean_surv);
+    if (!assist.empty()) std::snprintf(assist_text, sizeof assist_text, "%.2f", assist[assist.size() / 2]);
+    std::printf("| %s | %zu | %d / %d / %d | %s | %s | %s |\n", kind.c_str(), list.size(), p, w, f, caught_text, surv_text, assist_text);
   }
   std::printf("\nAUC of the verdict (fail > warn > pass), broken against clean: %.3f\n", auc(clean_levels, broken_levels));
   std::printf("\n| clean clip | verdict | survival | fell because |\n|---|---|---|---|\n");
@@ -181,15 +185,12 @@ int main(int argc, char** argv) {
       std::printf("| %s | %s | %s%s |\n", r.kind.c_str(), r.name.c_str(), r.verdict.c_str(), r.measurable ? "" : " (its metrics do not apply)");
   }
   if (!json_path.empty()) {
-    std::ofstream out(json_path);
-    out << "[\n";
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const Row& r = rows[i];
-      out << "  {\"clip\": \"" << r.name << "\", \"set\": \"" << r.kind << "\", \"verdict\": \"" << r.verdict << "\", \"survival\": "
-          << (std::isfinite(r.survival) ? std::to_string(r.survival) : "null") << ", \"caught_by\": \"" << r.by << "\", \"seconds\": "
-          << r.seconds << "}" << (i + 1 < rows.size() ? "," : "") << "\n";
+    nlohmann::json out = nlohmann::json::array();
+    for (const Row& r : rows) {
+      out.push_back({{"clip", r.name}, {"set", r.kind}, {"verdict", r.verdict}, {"caught_by", r.by}, {"seconds", r.seconds},
+                     {"survival", std::isfinite(r.survival) ? nlohmann::json(r.survival) : nlohmann::json(nullptr)}});
     }
-    out << "]\n";
+    motion::write_file_atomic(json_path, out.dump(1) + "\n");
   }
   return 0;
 }

@@ -182,8 +182,9 @@ LengthUnit detect_unit(const Motion& m, const UpAxis& up, std::string* reason, b
   const std::vector<Vec3> rest = skel.rest_positions();
   int head = 0;
   while (head < skel.joint_count() && guess_from_names({skel.joints[head].name}).role != Role::Head) ++head;
+  const size_t legs = limb_tips(skel, false).size();
   bool upright = false;
-  if (head < skel.joint_count() && !limb_tips(skel, false).empty()) {
+  if (head < skel.joint_count() && legs > 0) {
     const Vec3 d = rest[head] - rest[0];
     const double vertical = up.sign * d[up.axis];
     const double horizontal = std::sqrt(std::max(0.0, d.squaredNorm() - vertical * vertical));
@@ -195,7 +196,7 @@ LengthUnit detect_unit(const Motion& m, const UpAxis& up, std::string* reason, b
       if (h * meters_per_unit(c) >= 1.0 && h * meters_per_unit(c) <= 2.3) return say(c, "upright biped, 1-2.3 m tall");
   // No unit makes a two-legged upright body a human's size (a rig exported at twice its scale): the
   // nearest, flagged. (Four legs with the head held high are a horse, not a doubt.)
-  if (upright && limb_tips(skel, false).size() == 2) {
+  if (upright && legs == 2) {
     LengthUnit best = LengthUnit::Centimeter;
     double best_off = 1e300;
     for (LengthUnit c : kUnits) {

@@ -28,7 +28,7 @@ Metric joint_limits_metric(const sim::ReplayTrace& replay, const motion::Skeleto
     if (replay.limit_joint[f] >= 0) ++over_by_joint[replay.limit_joint[f]];
   }
   const int most = static_cast<int>(std::max_element(over_by_joint.begin(), over_by_joint.end()) - over_by_joint.begin());
-  Metric limits = grade("joint_limits", static_cast<double>(over) / replay.frames, 1,
+  Metric limits = grade("joint_limits", static_cast<double>(over) / replay.frames,
                          over ? "most often " + skeleton.joints[most].name : std::string());
   mark_worst(limits, replay.limit_excess_rad, half_window);
   return limits;
@@ -49,12 +49,11 @@ Metric cop_support_metric(const sim::InverseDynamicsTrace& id, const sim::Replay
   if (supported == 0) {
     return not_applicable("cop_support", "no stance frames");
   }
-  Metric cop = grade("cop_support", static_cast<double>(unsupported) / supported, 1, "0.2·leg = " + fmt_cm(support_margin_m));
+  Metric cop = grade("cop_support", static_cast<double>(unsupported) / supported, "0.2·leg = " + fmt_cm(support_margin_m));
   mark_worst(cop, outside, half_window);
   return cop;
 }
 
-// In flight the centre of mass falls freely, so the external force the motion needs is m·‖c̈ − g‖.
 // From the whole body's lowest point, not the contact labels: the labels take each foot's ground
 // from its own lowest frames, so a clip that floats (or sinks) over part of its length reads there
 // as "not in contact", and a label-based float is blind to it. Nothing stays in the air for a whole
@@ -84,6 +83,7 @@ Metric float_metric(const motion::Motion& motion, const motion::Poses& poses, co
   return m;
 }
 
+// In flight the centre of mass falls freely, so the external force the motion needs is m·‖c̈ − g‖.
 // Flight is told by heights, not labels (labels end before a foot leaves): every foot moving, and
 // its lowest point (its joints, the one above it for the heel, its end sites) clear of its own
 // stance height, the 5th percentile, as a planted foot rolls heel to toe. A foot that stands still
@@ -131,7 +131,7 @@ Metric flight_metric(const motion::Motion& motion, const motion::Poses& poses, c
   if (flight_accel.empty()) {
     return not_applicable("flight_consistency", "no flight");
   }
-  Metric flight = grade("flight_consistency", motion::percentile(flight_accel, 0.5), 1, fmt_cm(clear_m) + " or more above it");
+  Metric flight = grade("flight_consistency", motion::percentile(flight_accel, 0.5), fmt_cm(clear_m) + " or more above it");
   mark_worst(flight, flight_series, half_window);
   return flight;
 }

@@ -22,6 +22,17 @@ const std::vector<CorruptionKind>& corruption_kinds() {
   return kinds;
 }
 
+motion::Motion raise_span(const motion::Motion& motion, int first, int end, double height_m, double ramp_s) {
+  motion::Motion m = motion;
+  end = std::min(end, m.frame_count());
+  const int ramp = std::max(1, static_cast<int>(ramp_s / m.frame_time_s));
+  for (int f = std::max(0, first); f < end; ++f) {
+    const double in = std::min({1.0, static_cast<double>(f - first) / ramp, static_cast<double>(end - 1 - f) / ramp});
+    m.translation(f, 0).y() += height_m * in;
+  }
+  return m;
+}
+
 motion::Motion corrupt(const motion::Motion& clean, const motion::Roles& roles, double leg_m, Corruption kind) {
   motion::Motion m = clean;
   const int frames = m.frame_count();
@@ -52,14 +63,9 @@ motion::Motion corrupt(const motion::Motion& clean, const motion::Roles& roles, 
       for (int f = 0; f < frames; ++f) m.rotation(f, knee) = motion::mul(m.rotation(f, knee), turn);
       break;
     }
-    case Corruption::HeldUp: {
-      const int a = 3 * frames / 10, b = 7 * frames / 10, ramp = std::max(1, static_cast<int>(0.25 / dt));
-      for (int f = a; f < b; ++f) {
-        const double in = std::min({1.0, static_cast<double>(f - a) / ramp, static_cast<double>(b - 1 - f) / ramp});
-        m.translation(f, 0).y() += 0.25 * leg_m * in;
-      }
+    case Corruption::HeldUp:
+      m = raise_span(m, 3 * frames / 10, 7 * frames / 10, 0.25 * leg_m, 0.25);
       break;
-    }
     case Corruption::SlowJump: {
       const int span = static_cast<int>(1.2 / dt), a = std::max(0, frames / 2 - span / 2);
       for (int f = a; f < std::min(frames, a + span); ++f) m.translation(f, 0).y() += 0.5 * leg_m * std::sin(motion::kPi * (f - a) / span);

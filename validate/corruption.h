@@ -28,6 +28,10 @@ struct CorruptionKind {
 };
 const std::vector<CorruptionKind>& corruption_kinds();
 
+// `motion` with its root raised `height_m` (negative: lowered) over frames [first, end), eased in
+// and out over `ramp_s`: a floor wrong over part of a clip, or a body held up.
+motion::Motion raise_span(const motion::Motion& motion, int first, int end, double height_m, double ramp_s);
+
 // `clean` canonical with its roles (one foot per foot of its body); `leg_m` its hip height.
 motion::Motion corrupt(const motion::Motion& clean, const motion::Roles& roles, double leg_m, Corruption kind);
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace puppetry::validate {
 
@@ -26,8 +27,10 @@ Metric from_table(const std::string& id, const std::string& detail) {
 
 }  // namespace
 
-Metric grade(const std::string& id, double value, double scale, const std::string& detail) {
+Metric grade(const std::string& id, double value, const std::string& detail, double leg_m) {
   const MetricSpec& spec = metric_spec(id);
+  if (spec.scale != Scale::None && !(leg_m > 0)) throw std::logic_error("grade: " + id + " needs the body's leg length");
+  const double scale = spec.scale == Scale::Leg ? leg_m : spec.scale == Scale::FroudeSpeed ? std::sqrt(9.81 * leg_m) : 1.0;
   Metric m = from_table(id, detail);
   m.value = value;
   switch (spec.grading) {

@@ -9,32 +9,34 @@ namespace puppetry::validate {
 // in ../shared/data (MANN dog, CMU human), as measured when they were set.
 const std::vector<MetricSpec>& metric_table() {
   static const std::vector<MetricSpec> table = {
-      {"penetration", "kinematic", "m", "95th percentile over frames of the deepest sole or joint below the floor", Grading::Above, 0.03, 0.2, ""},
-      {"float", "kinematic", "m", "highest the body's lowest point (soles included) stays above the floor through a whole second", Grading::Above, 0.03, 0.08, ""},
-      {"foot_slip", "kinematic", "m/s", "median horizontal speed of each foot's stillest point within 2 cm of the floor", Grading::Above, 0.05, 0.35, "√(g·leg)"},
-      {"skate_ratio", "kinematic", "", "fraction of those frames in which it slides faster than 0.1·√(g·leg)", Grading::Above, 0.15, 0.85, ""},
-      {"jitter", "kinematic", "g·√(g/leg)", "95th percentile of the mean joint jerk (differences over about 1/60 s)", Grading::Above, 40, 150, ""},
-      {"joint_limits", "kinematic", "", "fraction of frames with a hinge over 2° beyond its range", Grading::Above, 0.01, 0.1, ""},
-      {"residual_force", "dynamic", "m·g", "90th percentile of the root force the contacts cannot provide", Grading::Above, 0.35, 1.5, ""},
-      {"residual_moment", "dynamic", "m·g·leg", "90th percentile of the root moment the contacts cannot provide", Grading::Above, 0.35, 1.0, ""},
-      {"friction_demand", "dynamic", "", "95th percentile of the tangential/normal force ratio the feet need (μ = 0.9)", Grading::Above, 0.7, 0, ""},
-      {"torque_demand", "dynamic", "m·g·leg", "95th percentile of the largest joint torque", Grading::Above, 1.0, 2.5, ""},
-      {"cop_support", "dynamic", "", "fraction of stance frames whose zero-moment point is more than 0.2·leg outside the planted soles' polygon", Grading::Above, 0.25, 0.8, ""},
-      {"flight_consistency", "dynamic", "m/s²", "median ‖c̈ − g‖ of the centre of mass while every foot moves clear of its stance height", Grading::Above, 2.0, 7.0, ""},
-      {"survival", "simulation", "", "fraction of the clip the creature tracks without help before it falls (warns when it falls, never fails)", Grading::Info, 0, 0, ""},
-      {"tracking_error", "simulation", "m", "median distance of the bodies from the motion, assisted", Grading::Above, 0.1, 0, "leg"},
-      {"assist_effort", "simulation", "m·g", "median force of the assist harness needed to follow the motion", Grading::Above, 0.6, 0, ""},
-      {"contact_f1", "simulation", "", "F1 of the assisted rollout's sole contacts against the labels", Grading::Below, 0.8, 0, ""},
-      {"stride_frequency", "gait", "Hz", "mean stride frequency of the stepping feet", Grading::Info, 0, 0, ""},
-      {"duty_factor", "gait", "", "mean fraction of the time each foot is down", Grading::Info, 0, 0, ""},
-      {"froude", "gait", "", "v²/(g·leg) from the root's mean speed along its path, leg the hip height", Grading::Info, 0, 0, ""},
-      {"relative_phase", "gait", "cycles", "RMS distance of the feet's relative phases to the nearest canonical gait", Grading::Above, 0.1, 0, ""},
-      {"stride_frequency_ratio", "comparison", "", "target/source stride frequency over the Froude prediction √(Ls/Lt)", Grading::Band, 1.4, 2.0, ""},
-      {"speed_ratio", "comparison", "", "target/source Froude number", Grading::Band, 1.4, 2.0, ""},
-      {"contact_correlation", "comparison", "", "best mean correlation of matching feet's contacts (same side, same place from the back) over a lag, on stride-normalised time", Grading::Below, 0.6, 0.3, ""},
+      {"penetration", "kinematic", "m", "95th percentile over frames of the deepest sole or joint below the floor", Grading::Above, 0.03, 0.2, Scale::None},
+      {"float", "kinematic", "m", "highest the body's lowest point (soles included) stays above the floor through a whole second", Grading::Above, 0.03, 0.08, Scale::None},
+      {"foot_slip", "kinematic", "m/s", "median horizontal speed of each foot's stillest point within 2 cm of the floor", Grading::Above, 0.05, 0.35, Scale::FroudeSpeed},
+      {"skate_ratio", "kinematic", "", "fraction of those frames in which it slides faster than 0.1·√(g·leg)", Grading::Above, 0.15, 0.85, Scale::None},
+      {"jitter", "kinematic", "g·√(g/leg)", "95th percentile of the mean joint jerk (differences over about 1/60 s)", Grading::Above, 40, 150, Scale::None},
+      {"joint_limits", "kinematic", "", "fraction of frames with a hinge over 2° beyond its range", Grading::Above, 0.01, 0.1, Scale::None},
+      {"residual_force", "dynamic", "m·g", "90th percentile of the root force the contacts cannot provide", Grading::Above, 0.35, 1.5, Scale::None},
+      {"residual_moment", "dynamic", "m·g·leg", "90th percentile of the root moment the contacts cannot provide", Grading::Above, 0.35, 1.0, Scale::None},
+      {"friction_demand", "dynamic", "", "95th percentile of the tangential/normal force ratio the feet need (μ = 0.9)", Grading::Above, 0.7, 0, Scale::None},
+      {"torque_demand", "dynamic", "m·g·leg", "95th percentile of the largest joint torque", Grading::Above, 1.0, 2.5, Scale::None},
+      {"cop_support", "dynamic", "", "fraction of stance frames whose zero-moment point is more than 0.2·leg outside the planted soles' polygon", Grading::Above, 0.25, 0.8, Scale::None},
+      {"flight_consistency", "dynamic", "m/s²", "median ‖c̈ − g‖ of the centre of mass while every foot moves clear of its stance height", Grading::Above, 2.0, 7.0, Scale::None},
+      {"survival", "simulation", "", "fraction of the clip the creature tracks without help before it falls (warns when it falls, never fails)", Grading::Info, 0, 0, Scale::None},
+      {"tracking_error", "simulation", "m", "median distance of the bodies from the motion, assisted", Grading::Above, 0.1, 0, Scale::Leg},
+      {"assist_effort", "simulation", "m·g", "median force of the assist harness needed to follow the motion", Grading::Above, 0.6, 0, Scale::None},
+      {"contact_f1", "simulation", "", "F1 of the assisted rollout's sole contacts against the labels", Grading::Below, 0.8, 0, Scale::None},
+      {"stride_frequency", "gait", "Hz", "mean stride frequency of the stepping feet", Grading::Info, 0, 0, Scale::None},
+      {"duty_factor", "gait", "", "mean fraction of the time each foot is down", Grading::Info, 0, 0, Scale::None},
+      {"froude", "gait", "", "v²/(g·leg) from the root's mean speed along its path, leg the hip height", Grading::Info, 0, 0, Scale::None},
+      {"relative_phase", "gait", "cycles", "RMS distance of the feet's relative phases to the nearest canonical gait", Grading::Above, 0.1, 0, Scale::None},
+      {"stride_frequency_ratio", "comparison", "", "target/source stride frequency over the Froude prediction √(Ls/Lt)", Grading::Band, 1.4, 2.0, Scale::None},
+      {"speed_ratio", "comparison", "", "target/source Froude number", Grading::Band, 1.4, 2.0, Scale::None},
+      {"contact_correlation", "comparison", "", "best mean correlation of matching feet's contacts (same side, same place from the back) over a lag, on stride-normalised time", Grading::Below, 0.6, 0.3, Scale::None},
   };
   return table;
 }
+
+const char* scale_name(Scale scale) { return scale == Scale::Leg ? "leg" : scale == Scale::FroudeSpeed ? "√(g·leg)" : ""; }
 
 const MetricSpec& metric_spec(const std::string& id) {
   for (const MetricSpec& s : metric_table()) {
@@ -49,7 +51,7 @@ std::string metric_table_markdown() {
     if (s.grading == Grading::Info || v == 0) return "—";
     char buf[64];
     const char* sign = s.grading == Grading::Above ? "> " : s.grading == Grading::Below ? "< " : "off by ×";
-    std::snprintf(buf, sizeof buf, "%s%g%s%s", sign, v, *s.scale ? " " : "", s.scale);
+    std::snprintf(buf, sizeof buf, "%s%g%s%s", sign, v, s.scale == Scale::None ? "" : " ", scale_name(s.scale));
     return buf;
   };
   for (const MetricSpec& s : metric_table()) {

@@ -14,6 +14,11 @@ enum class Grading {
   Info,   // reported, never graded
 };
 
+// What a metric's thresholds are multiplied by: nothing, the body's leg (hip height), or the
+// speed √(g·leg) of dynamic similarity.
+enum class Scale { None, Leg, FroudeSpeed };
+const char* scale_name(Scale scale);  // "", "leg", "√(g·leg)"
+
 struct MetricSpec {
   const char* id;
   const char* group;        // kinematic, dynamic, simulation, gait, comparison
@@ -21,7 +26,7 @@ struct MetricSpec {
   const char* description;
   Grading grading;
   double warn, fail;        // in `unit`, or in units of `scale`
-  const char* scale;        // what the thresholds are multiplied by ("" for nothing; "leg", "√(g·leg)")
+  Scale scale;
 };
 
 const std::vector<MetricSpec>& metric_table();

@@ -118,7 +118,7 @@ void kinematic_metrics(const Evidence& e, ClipAnalysis& a) {
       slip_per_frame[f] = std::max(slip_per_frame[f], v);
     }
   }
-  Metric slip = grade("foot_slip", slip_speed.empty() ? 0 : motion::percentile(slip_speed, 0.5), speed_scale);
+  Metric slip = grade("foot_slip", slip_speed.empty() ? 0 : motion::percentile(slip_speed, 0.5), "", e.leg_m);
   mark_worst(slip, slip_per_frame, e.half_window);
   a.metrics.push_back(slip);
   double skating = 0;
@@ -183,13 +183,13 @@ void simulation_metrics(const Evidence& e, const AnalysisOptions& o, ClipAnalysi
   a.failure = alone.failure;
   a.fall = fall_context(alone, e.labels, e.id, e.dt);
   // Survival warns but never fails: the controller does not yet keep trots, runs or real mocap up.
-  a.metrics.push_back(grade("survival", static_cast<double>(alone.survived_frames) / std::max(1, alone.frames), 1,
+  a.metrics.push_back(grade("survival", static_cast<double>(alone.survived_frames) / std::max(1, alone.frames),
                             a.search ? "searching for corrections to its servo targets" : ""));
   a.metrics.back().verdict = alone.survived_frames >= alone.frames - 1 ? Verdict::Pass : Verdict::Warn;
   a.metrics.back().worst_begin = a.fall.begin, a.metrics.back().worst_end = a.fall.end;
   // Tracking error and assist effort warn only, for the same reason: the assisted controller's
   // own shortcomings are part of them.
-  a.metrics.push_back(grade("tracking_error", motion::percentile(helped.tracking_error_m, 0.5), e.leg_m));
+  a.metrics.push_back(grade("tracking_error", motion::percentile(helped.tracking_error_m, 0.5), "", e.leg_m));
   // The median: where the motion pushes a part into the floor (a sitting rump), the harness fights
   // the contact and a mean would be that fight's.
   std::vector<double> assist(a.frames);
@@ -227,7 +227,7 @@ void gait_metrics(const Evidence& e, const motion::Roles& roles, const AnalysisO
   a.foot_places = metrics::foot_places(e.m, roles, e.labels.feet);
   a.phase = metrics::analyse_phase(a.contact, a.feet, e.dt, a.foot_places);
   a.metrics.push_back(!a.phase.valid || a.phase.nearest_gait.empty() ? not_applicable("relative_phase")
-                                                                      : grade("relative_phase", a.phase.distance_cycles, 1, a.phase.nearest_gait));
+                                                                      : grade("relative_phase", a.phase.distance_cycles, a.phase.nearest_gait));
 }
 
 }  // namespace

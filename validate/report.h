@@ -15,7 +15,7 @@ struct ReportInfo {
   int dropped_leading_frames = 0;      // frames cut from the clip's start before the analysis (a jump)
   std::string floor = "detect";        // the floor mode it was read with (motion::Floor::name())
   double detected_floor_m = 0;         // where the detected floor lies from the file's own zero
-  std::string unit_doubt;              // why the detected length unit may be wrong ("" when sure or given)
+  std::string unit_doubt = "";         // why the detected length unit may be wrong ("" when sure or given)
 };
 
 std::string report_json(const ClipAnalysis& analysis, const ReportInfo& info);

@@ -284,14 +284,10 @@ TEST(PlausibilityShared, AFloorWrongOverPartOfTheClipIsCaught) {
   const validate::ClipAnalysis clean = validate::analyse_clip(walk, spec, roles, no_sim);
   EXPECT_EQ(verdict_of(clean, "penetration"), validate::Verdict::Pass);
   EXPECT_EQ(verdict_of(clean, "float"), validate::Verdict::Pass) << clean.find("float")->value;
-  const int frames = walk.frame_count(), ramp = static_cast<int>(0.25 / walk.frame_time_s);
+  const int frames = walk.frame_count();
   for (double shift_m : {-0.08, 0.10}) {
     SCOPED_TRACE(shift_m);
-    motion::Motion m = walk;
-    for (int f = 2 * frames / 5; f < 3 * frames / 5; ++f) {
-      const double in = std::min({1.0, (f - 2 * frames / 5) / static_cast<double>(ramp), (3 * frames / 5 - 1 - f) / static_cast<double>(ramp)});
-      m.translation(f, 0).y() += shift_m * in;
-    }
+    motion::Motion m = validate::raise_span(walk, 2 * frames / 5, 3 * frames / 5, shift_m, 0.25);
     motion::NormaliseOptions as_file;
     as_file.unit = motion::LengthUnit::Meter;
     as_file.up = motion::UpAxis{};
@@ -299,7 +295,9 @@ TEST(PlausibilityShared, AFloorWrongOverPartOfTheClipIsCaught) {
     const validate::ClipAnalysis a = validate::analyse_clip(m, spec, roles, no_sim);
     const bool caught = verdict_of(a, "float") != validate::Verdict::Pass || verdict_of(a, "penetration") != validate::Verdict::Pass;
     EXPECT_TRUE(caught) << "float " << a.find("float")->value << ", penetration " << a.find("penetration")->value;
-    if (shift_m > 0) EXPECT_GT(a.find("float")->value, 0.08);
+    if (shift_m > 0) {
+      EXPECT_GT(a.find("float")->value, 0.08);
+    }
   }
 }
 
@@ -349,7 +347,7 @@ TEST(MetricTable, TheReadmeAndTheReportsComeFromIt) {
     const validate::MetricSpec& spec = validate::metric_spec(m.id);
     EXPECT_EQ(m.unit, spec.unit);
     EXPECT_EQ(m.description.rfind(spec.description, 0), 0u) << m.description;
-    if (m.applicable && spec.grading == validate::Grading::Above && !*spec.scale) {
+    if (m.applicable && spec.grading == validate::Grading::Above && spec.scale == validate::Scale::None) {
       EXPECT_DOUBLE_EQ(m.warn, spec.warn);
       EXPECT_DOUBLE_EQ(m.fail, spec.fail);
     }
