@@ -198,6 +198,7 @@ Runner add_eval_retarget_command(CLI::App& app) {
             const fs::path report = dir / job.clip;
             const ValidationOutcome a = g_validate_runner(v, bvh, report.string());
             row["report"] = fs::relative(report / "report.html", out).string();
+            if (fs::exists(report / "sheet.png")) row["sheet"] = fs::relative(report / "sheet.png", out).string();
             row["verdict"] = a.verdict;
             Json metrics_json;
             for (const ValidationOutcome::Entry& m : a.metrics) metrics_json[m.id] = {{"value", finite_or_null(m.value)}, {"verdict", m.verdict}};

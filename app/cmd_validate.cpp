@@ -22,14 +22,13 @@
 #include "motion/fk.h"
 #include "motion/roles.h"
 #include "validate/subject.h"
+#include "view/gl_context.h"
+#include "view/render.h"
 
 namespace puppetry::app {
 
-namespace {
-
 namespace fs = std::filesystem;
 
-// The clip (or built-in) as validate reads it, with its body; `frame` gets how it was normalised.
 validate::Subject load_subject(const std::string& input, const std::string& given_creature, const FrameOptions& frame,
                                bool canonical, bool as_source, motion::NormaliseReport& report) {
   motion::Motion m = canonical ? motion::read_bvh(input) : load_canonical(input, frame, &report);
@@ -39,6 +38,28 @@ validate::Subject load_subject(const std::string& input, const std::string& give
   }
   const std::string creature = given_creature.empty() ? builtin_creature(input) : given_creature;
   return validate::subject_of(std::move(m), creature, fs::path(input).stem().string(), as_source);
+}
+
+namespace {
+
+// The report's contact sheet: eight moments of the simulated body (plain tracking) with the clip as
+// its ghost and the source beside; the clip alone on its body without the rollouts.
+void add_sheet(validate::ReportInfo& info, const validate::Subject& target, std::unique_ptr<validate::Subject> source, bool simulate) {
+  try {
+    view::OffscreenGl gl;
+    const bool beside = source != nullptr;
+    const view::Stage stage = view::make_stage(target, std::move(source), "");
+    view::RenderOptions ro;
+    ro.width = 320, ro.height = 240;
+    ro.overlays.simulated = simulate;
+    info.sheet_png = view::png_bytes(view::render_sheet(stage, ro, 8, 4));
+    info.sheet_caption = std::string(simulate ? "The simulated body (plain tracking, no help) with the clip as a blue ghost over it"
+                                              : "The clip on its body (no rollouts: --no-sim)") +
+                         (beside ? ", the source in green beside it" : "") +
+                         "; orange discs: the feet its labels put down; eight moments from the first frame to the last.";
+  } catch (const view::Unavailable& e) {
+    info.sheet_missing = e.what();
+  }
 }
 
 std::string summary_line(const std::string& name, const validate::ClipAnalysis& a) {
@@ -86,14 +107,23 @@ validate::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string
     info.unit_doubt = frame.unit_reason;
     std::fprintf(stderr, "%s: unit %s\n", input.c_str(), frame.unit_reason.c_str());
   }
+  std::unique_ptr<validate::Subject> source;
   if (!o.source.empty()) {
     motion::NormaliseReport source_frame;
-    const validate::Subject source = load_subject(o.source, o.source_creature, o.frame, false, true, source_frame);
-    ao.froude_leg_m = source.leg_m;
-    const validate::ClipAnalysis s = validate::analyse_clip(source.motion, source.spec, source.roles, ao);
-    validate::compare_with_source(a, s, target.leg_m, source.leg_m);
+    source = std::make_unique<validate::Subject>(load_subject(o.source, o.source_creature, o.frame, false, true, source_frame));
+    ao.froude_leg_m = source->leg_m;
+    const validate::ClipAnalysis s = validate::analyse_clip(source->motion, source->spec, source->roles, ao);
+    validate::compare_with_source(a, s, target.leg_m, source->leg_m);
   }
   fs::create_directories(out_dir);
+  if (a.search) {  // for `view --report`: the search's rollout replayed exactly
+    motion::write_file_atomic((fs::path(out_dir) / "search_offsets.bin").string(), validate::search_offsets_file(*a.search, a.frames));
+  }
+  if (!o.no_sheet) {
+    add_sheet(info, target, std::move(source), !o.no_sim);
+    if (!info.sheet_png.empty()) motion::write_file_atomic((fs::path(out_dir) / "sheet.png").string(), info.sheet_png);
+    if (!info.sheet_missing.empty()) std::fprintf(stderr, "%s: no contact sheet: %s\n", input.c_str(), info.sheet_missing.c_str());
+  }
   motion::write_file_atomic((fs::path(out_dir) / "report.json").string(), validate::report_json(a, info));
   motion::write_file_atomic((fs::path(out_dir) / "report.html").string(), validate::report_html(a, info, target.motion, target.roles));
   return a;
@@ -120,6 +150,7 @@ Runner add_validate_command(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Output folder (required to validate)");
   auto list = std::make_shared<bool>(false);
   cmd->add_flag("--list-metrics", *list, "Print every metric (id, unit, thresholds, what it measures) as a Markdown table");
+  cmd->add_flag("--no-sheet", o->no_sheet, "No contact sheet of the body in the report (it needs OpenGL; about a second a clip)");
   cmd->add_flag("--no-sim", o->no_sim, "Skip the forward tracking rollouts (kinematic and inverse-dynamics metrics only)");
   cmd->add_flag("--search", o->search,
                 "Where plain tracking falls, search for corrections to the servo targets that keep the creature up "

@@ -11,6 +11,7 @@
 #include "motion/normalise.h"
 #include "motion/roles.h"
 #include "transfer/retarget.h"
+#include "validate/subject.h"
 
 namespace puppetry::validate {
 struct ClipAnalysis;
@@ -19,7 +20,8 @@ struct ClipAnalysis;
 namespace puppetry::app {
 
 // Exit codes shared by every subcommand.
-constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
+// kExitNoRender: view and render found no display or OpenGL here (not the input's fault).
+constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitNoRender = 3;
 
 // Registers a subcommand on `app`; the returned function runs it after parsing.
 using Runner = std::function<int()>;
@@ -34,6 +36,8 @@ Runner add_pairs_command(CLI::App& app);
 Runner add_strip_command(CLI::App& app);
 Runner add_model_command(CLI::App& app);
 Runner add_validate_command(CLI::App& app);
+Runner add_view_command(CLI::App& app);    // in `puppetry` only: they link the view
+Runner add_render_command(CLI::App& app);
 Runner add_retarget_command(CLI::App& app);
 Runner add_eval_retarget_command(CLI::App& app);
 // eval-retarget's summary as Markdown tables, one per direction, and as a self-contained page.
@@ -96,11 +100,16 @@ struct ValidateRequest {
   std::string input, source, creature, source_creature, output, batch;
   FrameOptions frame;
   bool no_sim = false;
+  bool no_sheet = false;  // no contact sheet in the report
   bool search = false;
   uint64_t search_seed = 1;
   bool batch_mode = false;  // clips in parallel: each search on one thread, no progress lines
   bool input_canonical = false;  // the input is Puppetry's own output (meters, Y-up): read as it is
 };
+// The clip (or built-in) as validate reads it, with its body (its creature's, or derived from it);
+// `report` gets how it was normalised. `as_source`: see validate::subject_of.
+validate::Subject load_subject(const std::string& input, const std::string& creature, const FrameOptions& frame,
+                               bool canonical, bool as_source, motion::NormaliseReport& report);
 // Validates `input` and writes report.json and report.html into `out_dir` (in `puppetry` only).
 validate::ClipAnalysis validate_clip(const ValidateRequest& request, const std::string& input, const std::string& out_dir);
 
@@ -120,5 +129,8 @@ using ValidateRunner = std::function<ValidationOutcome(const ValidateRequest&, c
 extern ValidateRunner g_validate_runner;
 ValidationOutcome validate_in_process(const ValidateRequest& request, const std::string& input, const std::string& out_dir);
 ValidationOutcome validate_in_child(const ValidateRequest& request, const std::string& input, const std::string& out_dir);
+// Runs args[0] (a path) with `args`, its stdout dropped, its stderr this process's; returns its exit
+// status (127: it could not be run; -1: a signal ended it).
+int run_child(std::vector<std::string> args);
 
 }  // namespace puppetry::app

@@ -156,6 +156,12 @@ std::string eval_html(const Json& eval) {
       html += "<img src='" + source_strip + "' alt='source'>";
       for (const Json* row : by_clip[clip])
         if (row->contains("strip")) html += "<img src='" + row->value("strip", std::string()) + "' alt='output'>";
+      // The bodies: each method's simulated creature with its ghost, the source beside it.
+      for (const Json* row : by_clip[clip]) {
+        if (!row->contains("sheet")) continue;
+        html += "<figure><img src='" + row->value("sheet", std::string()) + "' alt='sheet'><figcaption>" +
+                motion::xml_escape(row->value("method", std::string())) + ": the simulated body, its ghost, the source beside (green)</figcaption></figure>";
+      }
     }
     html += "</details>";
   }

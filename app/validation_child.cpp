@@ -1,4 +1,5 @@
 // Validation from a binary without the simulator: `puppetry validate` as a child, its report.json read back.
+// Also how `view --method` retargets: `puppetry retarget` as a child.
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,6 +24,26 @@ double ValidationOutcome::value(const std::string& id) const {
   return std::nan("");
 }
 
+int run_child(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child < 0) throw motion::Error(std::string(args[0]) + ": cannot start a process: " + std::strerror(errno));
+  if (child == 0) {
+    // Its summary line is the parent's to print; its errors go to the parent's stderr.
+    // (Only async-signal-safe calls between fork and exec: the parent may run threads.)
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, STDOUT_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 ValidationOutcome validate_in_child(const ValidateRequest& r, const std::string& input, const std::string& out_dir) {
   const std::string puppetry = sibling_binary("puppetry");
   std::vector<std::string> args = {puppetry, "validate", input, "-o", out_dir};
@@ -36,27 +57,13 @@ ValidationOutcome validate_in_child(const ValidateRequest& r, const std::string&
   add("--up", r.frame.up);
   add("--floor", r.frame.floor);
   if (r.no_sim) args.push_back("--no-sim");
+  if (r.no_sheet) args.push_back("--no-sheet");
   if (r.input_canonical) args.push_back("--canonical");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t child = ::fork();
-  if (child < 0) throw motion::Error(std::string("validate: cannot start a process: ") + std::strerror(errno));
-  if (child == 0) {
-    // Its summary line is the parent's to print; its errors go to the parent's stderr.
-    // (Only async-signal-safe calls between fork and exec: the parent may run threads.)
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) ::dup2(null, STDOUT_FILENO);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) throw motion::Error("validate: cannot run " + puppetry);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != kExitOk) {
+  const int status = run_child(args);
+  if (status == 127) throw motion::Error("validate: cannot run " + puppetry);
+  if (status != kExitOk) {
     throw motion::Error("validate " + input + ": " + puppetry + " validate exited with " +
-                        (WIFEXITED(status) ? std::to_string(WEXITSTATUS(status)) : std::string("a signal")));
+                        (status >= 0 ? std::to_string(status) : std::string("a signal")));
   }
   const std::string report = (std::filesystem::path(out_dir) / "report.json").string();
   std::ifstream in(report);

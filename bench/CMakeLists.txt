@@ -29,3 +29,6 @@ add_executable(bench_witness bench_witness.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(bench_witness PRIVATE puppetry::validate nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(bench_witness PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE puppetry::view benchmark::benchmark)

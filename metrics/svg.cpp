@@ -1,5 +1,6 @@
 #include "metrics/svg.h"
 
+#include <cstdint>
 #include <cstdio>
 
 #include "motion/file_io.h"
@@ -55,6 +56,23 @@ std::string Svg::str() const {
   return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width_) + "\" height=\"" + num(height_) +
          "\" viewBox=\"0 0 " + num(width_) + " " + num(height_) + "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" +
          body_ + "</svg>\n";
+}
+
+std::string png_data_uri(const std::string& png) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out = "data:image/png;base64,";
+  out.reserve(out.size() + (png.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < png.size(); i += 3) {
+    const size_t left = png.size() - i;
+    const uint32_t v = static_cast<uint32_t>(static_cast<uint8_t>(png[i])) << 16 |
+                       (left > 1 ? static_cast<uint32_t>(static_cast<uint8_t>(png[i + 1])) << 8 : 0) |
+                       (left > 2 ? static_cast<uint8_t>(png[i + 2]) : 0);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += left > 1 ? kAlphabet[(v >> 6) & 63] : '=';
+    out += left > 2 ? kAlphabet[v & 63] : '=';
+  }
+  return out;
 }
 
 }  // namespace puppetry::metrics

@@ -25,5 +25,7 @@ class Svg {
 };
 
 std::string svg_escape(const std::string& text);
+// A PNG file's bytes as a data: URI, for an <img> inside a self-contained page.
+std::string png_data_uri(const std::string& png);
 
 }  // namespace puppetry::metrics

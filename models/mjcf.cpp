@@ -363,6 +363,11 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
   x += "  <size njmax=\"" + std::to_string(3 * nconmax + static_cast<int>(model.hinges.size())) + "\" nconmax=\"" +
        std::to_string(nconmax) + "\"/>\n";
   x += "  <visual><global offwidth=\"1280\" offheight=\"720\"/></visual>\n";
+  if (o.checker_floor) {
+    x += "  <asset><texture name=\"checker\" type=\"2d\" builtin=\"checker\" rgb1=\"0.86 0.86 0.86\" rgb2=\"0.74 0.74 0.74\" "
+         "width=\"256\" height=\"256\"/><material name=\"checker\" texture=\"checker\" texrepeat=\"2 2\" texuniform=\"true\"/>"
+         "<texture type=\"skybox\" builtin=\"gradient\" rgb1=\"0.75 0.82 0.9\" rgb2=\"0.35 0.4 0.5\" width=\"64\" height=\"64\"/></asset>\n";
+  }
   x += "  <default>\n";
   // Without self-collision the creature's geoms only meet the floor (contype 1 against the floor's
   // conaffinity 1, never each other).
@@ -373,7 +378,8 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
   x += "  </default>\n";
   x += "  <worldbody>\n";
   x += "    <light pos=\"0 0 5\" dir=\"0 0 -1\" directional=\"true\"/>\n";
-  x += "    <geom name=\"floor\" type=\"plane\" size=\"50 50 0.1\" contype=\"1\" conaffinity=\"1\" rgba=\"0.85 0.85 0.85 1\"/>\n";
+  x += "    <geom name=\"floor\" type=\"plane\" size=\"50 50 0.1\" contype=\"1\" conaffinity=\"1\"" +
+       (o.checker_floor ? std::string(" material=\"checker\" rgba=\"1 1 1 1\"") : std::string(" rgba=\"0.85 0.85 0.85 1\"")) + "/>\n";
   x += body_xml;
   x += "  </worldbody>\n";
   if (!excludes.empty()) x += "  <contact>\n" + excludes + "  </contact>\n";

@@ -37,6 +37,7 @@ struct MjcfOptions {
   double stiffness = 12;        // PD stiffness: this × (subtree weight × lever) per radian
   double damping_ratio = 1.0;   // of critical, from the subtree's inertia about the joint
   bool self_collision = true;   // parts collide with each other (neighbours never do)
+  bool checker_floor = false;   // a checkered floor to see sliding by (looks only: the physics is the same)
 };
 
 struct MjcfHinge {

@@ -12,7 +12,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libstb-dev
   libmujoco-dev libmujoco-samples libqhull-dev libceres-dev libglfw3-dev libimgui-dev
   libtorch-dev libopenblas0-pthread
-  xvfb chromium
+  xvfb chromium fonts-dejavu-core
 )
 missing=()
 for p in "${packages[@]}"; do

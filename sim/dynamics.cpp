@@ -95,6 +95,8 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
   t.friction_demand.assign(t.frames, 0);
   t.joint_torque_nm.assign(t.frames, 0);
   t.zmp_outside_m.assign(t.frames, std::numeric_limits<double>::quiet_NaN());
+  t.zmp_m.assign(static_cast<size_t>(t.frames) * 2, std::numeric_limits<double>::quiet_NaN());
+  t.support_polygon_m.assign(t.frames, {});
   const int root = c.body_of_joint[0];
   std::vector<Eigen::Matrix<double, 6, 1>> wrenches(t.frames);
   std::vector<std::vector<FloorPoint>> supports(t.frames);
@@ -144,8 +146,11 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
     Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
     const int a = std::max(0, f - half), b = std::min(t.frames - 1, f + half);
     for (int g = a; g <= b; ++g) w += wrenches[g] / (b - a + 1);
+    t.support_polygon_m[f] = convex_hull(supports[f]);
     if (supports[f].empty() || w[2] < 0.2 * t.weight_n) continue;
-    t.zmp_outside_m[f] = distance_outside_hull_m(supports[f], {-w[4] / w[2], w[3] / w[2]});
+    const FloorPoint zmp{-w[4] / w[2], w[3] / w[2]};
+    t.zmp_m[2 * f] = zmp[0], t.zmp_m[2 * f + 1] = zmp[1];
+    t.zmp_outside_m[f] = distance_outside_hull_m(supports[f], zmp);
   }
   return t;
 }

@@ -8,6 +8,7 @@
 
 #include "motion/contacts.h"
 #include "sim/model.h"
+#include "sim/support.h"
 
 namespace puppetry::sim {
 
@@ -30,6 +31,8 @@ struct InverseDynamicsTrace {
   // Per frame: how far the zero-moment point of the wrench the motion needs lies outside the
   // support polygon of the soles near the floor (0 inside); NaN with none or under 20% body weight.
   std::vector<double> zmp_outside_m;
+  std::vector<double> zmp_m;                 // [frame * 2]: that point on the floor (MuJoCo x, y); NaN where the distance is
+  std::vector<std::vector<FloorPoint>> support_polygon_m;  // per frame: the hull of those soles (counter-clockwise)
   int hinges = 0;
   std::vector<double> hinge_torque_nm;       // [frame * hinges + i]: the torques that, with the fitted contacts, make the motion
 };

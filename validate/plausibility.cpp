@@ -67,6 +67,8 @@ SearchedRollout search_rollout(const sim::Creature& model, const motion::Motion&
   const std::vector<double> root(s.trace.root_error_m.begin(), s.trace.root_error_m.begin() + reached);
   r.median_tracking_error_m = motion::percentile(error, 0.5);
   r.p95_root_error_m = motion::percentile(root, 0.95);
+  r.nu = s.nu;
+  r.target_offset_rad = std::move(s.target_offset_rad);
   r.trace = std::move(s.trace);
   return r;
 }

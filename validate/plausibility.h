@@ -49,6 +49,8 @@ struct SearchOutcome {
   double steps_per_second = 0;         // physics steps, all threads
   double median_tracking_error_m = 0;  // of its rollout, up to where it ended
   double p95_root_error_m = 0;
+  int nu = 0;                          // actuators
+  std::vector<double> target_offset_rad;  // [frame * nu + actuator]: what it ran with (sim::SearchSummary), to replay it
 };
 
 struct ClipAnalysis {

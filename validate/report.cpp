@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "validate/grading.h"
 #include "metrics/strip.h"
 #include "metrics/svg.h"
+#include "motion/error.h"
 #include "motion/contacts.h"
 
 namespace puppetry::validate {
@@ -123,6 +125,8 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
   if (info.dropped_leading_frames > 0) j["dropped_leading_frames"] = info.dropped_leading_frames;
   j["floor"] = {{"mode", info.floor}, {"detected_from_file_zero_m", info.detected_floor_m}};
   if (!info.unit_doubt.empty()) j["unit_doubt"] = info.unit_doubt;
+  if (!info.sheet_png.empty()) j["contact_sheet"] = "in report.html";
+  if (!info.sheet_missing.empty()) j["contact_sheet_missing"] = info.sheet_missing;
   j["verdict"] = verdict_name(a.verdict);
   j["frames"] = a.frames;
   j["seconds"] = a.frames * a.frame_time_s;
@@ -170,7 +174,7 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
                   "</title><style>body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse}"
                   "td,th{padding:4px 10px;border-bottom:1px solid #ddd;text-align:left;font-size:13px}"
                   ".pass{background:#d9f2d9}.warn{background:#fff1c2}.fail{background:#f7c9c9}"
-                  ".badge{display:inline-block;padding:4px 12px;border-radius:4px;font-weight:bold}</style></head><body>\n";
+                  ".badge{display:inline-block;padding:4px 12px;border-radius:4px;font-weight:bold}img{max-width:100%}</style></head><body>\n";
   h += "<h1>" + metrics::svg_escape(info.clip) + "</h1>\n<p>creature: " + metrics::svg_escape(info.creature) +
        (info.source.empty() ? "" : " · source: " + metrics::svg_escape(info.source)) + " · " + fmt(seconds, "%.1f") + " s, " +
        std::to_string(a.frames) + " frames" +
@@ -213,6 +217,12 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
          "</td><td>" + metrics::svg_escape(m.description) + "</td></tr>\n";
   }
   h += "</table>\n";
+  if (!info.sheet_png.empty()) {
+    h += "<h2>The body</h2>\n<p>" + metrics::svg_escape(info.sheet_caption) + "</p>\n<img alt=\"contact sheet\" src=\"" +
+         metrics::png_data_uri(info.sheet_png) + "\">\n";
+  } else if (!info.sheet_missing.empty()) {
+    h += "<h2>The body</h2>\n<p>No contact sheet: " + metrics::svg_escape(info.sheet_missing) + "</p>\n";
+  }
   // Foot heights with contact bands per foot: the labels, the kinematic replay's touches and the
   // assisted rollout's loaded soles. Together they are the gait diagram.
   const bool rolled = !a.rollout_contact.empty();
@@ -305,6 +315,42 @@ std::string index_html(const std::string& title, const std::vector<IndexRow>& ro
          (count[3] ? ", " + std::to_string(count[3]) + " could not be read" : std::string()) +
          ". ZMP outside: share of stance frames whose zero-moment point is off the support polygon; unassisted: how much "
          "of the clip the creature tracks without help.</p>\n" + table + "</body></html>\n";
+}
+
+namespace {
+constexpr char kOffsetsMagic[] = "PUPPETRY-OFFSETS 1\n";
+}
+
+std::string search_offsets_file(const SearchOutcome& search, int frames) {
+  std::string out = kOffsetsMagic + std::to_string(frames) + " " + std::to_string(search.nu) + "\n";
+  static_assert(sizeof(double) == 8, "IEEE doubles");
+  out.append(reinterpret_cast<const char*>(search.target_offset_rad.data()), search.target_offset_rad.size() * sizeof(double));
+  return out;
+}
+
+SearchOutcome read_search_offsets(const std::string& path, int* frames) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw motion::Error(path + ": cannot read");
+  std::string magic(sizeof kOffsetsMagic - 1, '\0');
+  in.read(magic.data(), static_cast<std::streamsize>(magic.size()));
+  if (magic != kOffsetsMagic) throw motion::Error(path + ": not a Puppetry search_offsets.bin (its first line)");
+  long f = -1, nu = -1;
+  in >> f >> nu;
+  if (!in || in.get() != '\n' || f < 1 || nu < 1 || f > 10000000 || nu > 100000) {
+    throw motion::Error(path + ": line 2 is not the frames and actuators");
+  }
+  SearchOutcome s;
+  s.nu = static_cast<int>(nu);
+  s.target_offset_rad.resize(static_cast<size_t>(f) * nu);
+  in.read(reinterpret_cast<char*>(s.target_offset_rad.data()), static_cast<std::streamsize>(s.target_offset_rad.size() * sizeof(double)));
+  if (in.gcount() != static_cast<std::streamsize>(s.target_offset_rad.size() * sizeof(double))) {
+    throw motion::Error(path + ": cut short (" + std::to_string(f) + " frames × " + std::to_string(nu) + " actuators expected)");
+  }
+  for (size_t i = 0; i < s.target_offset_rad.size(); ++i) {
+    if (!std::isfinite(s.target_offset_rad[i])) throw motion::Error(path + ": frame " + std::to_string(i / nu) + " holds a non-finite offset");
+  }
+  *frames = static_cast<int>(f);
+  return s;
 }
 
 }  // namespace puppetry::validate

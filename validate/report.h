@@ -16,6 +16,8 @@ struct ReportInfo {
   std::string floor = "detect";        // the floor mode it was read with (motion::Floor::name())
   double detected_floor_m = 0;         // where the detected floor lies from the file's own zero
   std::string unit_doubt = "";         // why the detected length unit may be wrong ("" when sure or given)
+  // The body seen: a contact sheet (PNG bytes) and what it shows, or why there is none.
+  std::string sheet_png = "", sheet_caption = "", sheet_missing = "";  // initialised: the tests brace-initialise the first fields
 };
 
 std::string report_json(const ClipAnalysis& analysis, const ReportInfo& info);
@@ -31,5 +33,12 @@ struct IndexRow {
   const ClipAnalysis* analysis = nullptr;
 };
 std::string index_html(const std::string& title, const std::vector<IndexRow>& rows);
+
+// The search's servo-target offsets, so that a viewer can replay its rollout exactly:
+// search_offsets.bin beside the report ("PUPPETRY-OFFSETS 1\n", frames and actuators on a line,
+// then the doubles, little-endian).
+std::string search_offsets_file(const SearchOutcome& search, int frames);
+// Throws motion::Error naming the file when it is not such a file, is cut short, or holds NaN.
+SearchOutcome read_search_offsets(const std::string& path, int* frames);
 
 }  // namespace puppetry::validate

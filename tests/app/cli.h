@@ -18,9 +18,10 @@ struct Result {
   std::string out, err;
 };
 
-inline Result run(const std::string& args) {
+// `prefix` goes before the binary: environment settings (`env -u DISPLAY`) or a wrapper (`xvfb-run -a`).
+inline Result run_with(const std::string& prefix, const std::string& args) {
   const fs::path err_file = fs::temp_directory_path() / ("puppetry_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(PUPPETRY_BIN) + " " + args + " 2>" + err_file.string();
+  const std::string cmd = prefix + " " + std::string(PUPPETRY_BIN) + " " + args + " 2>" + err_file.string();
   Result r;
   FILE* p = ::popen(cmd.c_str(), "r");
   char buf[4096];
@@ -35,6 +36,8 @@ inline Result run(const std::string& args) {
   fs::remove(err_file);
   return r;
 }
+
+inline Result run(const std::string& args) { return run_with("", args); }
 
 inline std::string tmp(const std::string& name) { return (fs::temp_directory_path() / ("puppetry_cli_" + name)).string(); }
 

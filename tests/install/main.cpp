@@ -6,6 +6,9 @@
 #include <transfer/retarget.h>
 #include <transfer/source.h>
 #include <validate/plausibility.h>
+#include <validate/subject.h>
+#include <view/gl_context.h>
+#include <view/render.h>
 
 #include <cstdio>
 
@@ -28,5 +31,18 @@ int main() {
   const puppetry::models::Creature dog = puppetry::models::load_creature("dog");
   const puppetry::validate::ClipAnalysis a = puppetry::validate::analyse_clip(m, puppetry::models::body_spec(dog), dog.roles(), no_sim);
   std::printf("installed puppetry: the trot validated, %s\n", puppetry::validate::verdict_name(a.verdict));
-  return back.frame_count() == m.frame_count() && r.motion.frame_count() > 0 && !a.metrics.empty() ? 0 : 1;
+  // The installed view library: a frame of the trot offscreen, where there is OpenGL.
+  int drawn = 0;
+  try {
+    puppetry::view::OffscreenGl gl;
+    const puppetry::view::Stage stage = puppetry::view::make_stage(puppetry::validate::subject_of(m, "dog", "trot"), nullptr, "trot");
+    puppetry::view::RenderOptions ro;
+    ro.width = 64, ro.height = 48;
+    drawn = puppetry::view::render_frames(stage, ro, [](int, const puppetry::view::Image& i) { return i.width != 64; });
+    std::printf("installed puppetry: the trot drawn offscreen with %s\n", gl.description().c_str());
+  } catch (const puppetry::view::Unavailable& e) {
+    std::printf("installed puppetry: no rendering here (%s)\n", e.what());
+    drawn = 1;
+  }
+  return back.frame_count() == m.frame_count() && r.motion.frame_count() > 0 && !a.metrics.empty() && drawn == 1 ? 0 : 1;
 }

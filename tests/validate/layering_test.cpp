@@ -23,6 +23,7 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"transfer", {"motion", "models", "metrics"}},
     {"validate", {"motion", "models", "sim", "metrics", "transfer"}},
     {"retarget", {"motion", "models", "metrics", "transfer"}},
+    {"view", {"motion", "models", "sim", "metrics", "transfer", "validate"}},
 };
 
 TEST(Layering, EachLibraryIncludesOnlyTheOnesBelowIt) {
@@ -45,6 +46,25 @@ TEST(Layering, EachLibraryIncludesOnlyTheOnesBelowIt) {
     }
   }
   EXPECT_GT(files, 50);
+}
+
+// OpenGL, EGL and the window system stay in view/: the simulator and the validation run headless.
+TEST(Layering, OnlyTheViewTouchesOpenGl) {
+  const std::regex gl("#include <(GL|EGL|GLFW|imgui)[/.]");
+  for (const std::string folder : {"motion", "models", "sim", "metrics", "transfer", "validate", "retarget"}) {
+    for (const auto& e : fs::directory_iterator(fs::path(PUPPETRY_SOURCE_DIR) / folder)) {
+      std::ifstream in(e.path());
+      std::string line;
+      for (int n = 1; std::getline(in, line); ++n) EXPECT_FALSE(std::regex_search(line, gl)) << e.path().string() << ":" << n;
+    }
+  }
+  // … and the window system stays out of the offscreen half of view/.
+  for (const auto& e : fs::directory_iterator(fs::path(PUPPETRY_SOURCE_DIR) / "view")) {
+    if (e.path().stem() == "viewer") continue;
+    std::ifstream in(e.path());
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) EXPECT_EQ(line.find("GLFW/"), std::string::npos) << e.path().string() << ":" << n;
+  }
 }
 
 #ifdef PUPPETRY_AE_BIN
