@@ -47,6 +47,7 @@ void draw(benchmark::State& state) {
   view::RenderQuality q;
   q.samples = static_cast<int>(state.range(2));
   q.shadows = state.range(3) != 0;
+  if (q.shadows) q.shadow_size = static_cast<int>(state.range(3));
   view::Renderer renderer(f.stage, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), q);
   for (auto _ : state) {
     f.next();
@@ -72,10 +73,10 @@ void encode_png(benchmark::State& state) {
 
 }  // namespace
 
-// width, height, multisamples, shadows
-BENCHMARK(draw)->ArgNames({"w", "h", "msaa", "shadows"})
-    ->Args({640, 480, 4, 1})->Args({640, 480, 0, 1})->Args({640, 480, 0, 0})
-    ->Args({1280, 720, 4, 1})->Args({1280, 720, 0, 1})->Args({1280, 720, 0, 0})
+// width, height, multisamples, shadow map pixels (0: no shadows)
+BENCHMARK(draw)->ArgNames({"w", "h", "msaa", "shadow"})
+    ->Args({640, 480, 4, 2048})->Args({640, 480, 0, 2048})->Args({640, 480, 0, 1024})->Args({640, 480, 0, 0})
+    ->Args({1280, 720, 4, 2048})->Args({1280, 720, 0, 2048})->Args({1280, 720, 0, 1024})->Args({1280, 720, 0, 0})
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(build_scene)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(encode_png)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -33,6 +33,12 @@ for method in kinematic gait; do
   "$puppetry" retarget builtin:human-walk --to dog --method "$method" -o "$out/human_to_dog_$method.bvh" \
     --strip "$out/human_to_dog_$method.svg" --validate "$out/human_to_dog_$method"
 done
+echo "== seeing it: the dog's simulated body with the retarget as its ghost, the human beside it (offscreen)"
+"$puppetry" render "$out/human_to_dog_gait.bvh" --canonical --creature dog --source builtin:human-walk --sheet 8 \
+  --size 320x240 -o "$out/human_to_dog_gait_sheet.png"
+"$puppetry" render "$out/human_to_dog_gait.bvh" --canonical --creature dog --source builtin:human-walk --end 3 \
+  --show trails,support -o "$out/human_to_dog_gait_frames/"
+echo "   (in a window: puppetry view $out/human_to_dog_gait.bvh --canonical --creature dog --source builtin:human-walk --report $out/human_to_dog_gait)"
 "$puppetry" retarget builtin:dog-trot --to human -o "$out/dog_to_human.bvh" --strip "$out/dog_to_human.svg"
 "$puppetry" retarget builtin:human-walk --to hexapod --method gait -o "$out/human_to_hexapod.bvh" --strip "$out/human_to_hexapod.svg"
 echo

@@ -90,6 +90,7 @@ void Rollout::record() {
 
 void Rollout::simulate_to(int f) {
   f = std::min(f, figure_.frames() - 1);
+  if (fall_ >= 0) f = std::min(f, fall_ + static_cast<int>(std::lround(kAfterFall_s / figure_.frame_time_s())));
   const auto start = std::chrono::steady_clock::now();
   while (simulated_frames() <= f) {
     const int f = simulated_frames() - 1;
@@ -104,7 +105,7 @@ void Rollout::simulate_to(int f) {
 void Rollout::state_at(int f, mjData* d) {
   f = std::clamp(f, 0, figure_.frames() - 1);
   simulate_to(f);
-  tracker_.resume(points_[f], d);
+  tracker_.resume(points_[std::min(f, simulated_frames() - 1)], d);
   mj_forward(figure_.creature.model.get(), d);  // contacts and their forces at this state, for the overlays
 }
 

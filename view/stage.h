@@ -49,8 +49,9 @@ const char* rollout_mode_name(RolloutMode mode);  // "plain", "assisted", "searc
 
 // The figure's body simulated tracking its clip, as validate's rollouts do (the same controller,
 // feed-forward and labels, so the same states), kept frame by frame so that scrubbing back costs
-// nothing. Unlike track() it runs on past a fall, to show it. Search replays the validation's search
-// (the figure must have one).
+// nothing. Unlike track() it runs on past a fall, to show it, for two seconds; later frames show
+// where it lay then (a long clip's sheet would otherwise simulate a lying body for minutes). Search
+// replays the validation's search (the figure must have one).
 class Rollout {
  public:
   Rollout(const Figure& figure, RolloutMode mode);
@@ -60,6 +61,7 @@ class Rollout {
   void state_at(int f, mjData* d);
   void simulate_to(int f);
   int simulated_frames() const { return static_cast<int>(points_.size()); }
+  static constexpr double kAfterFall_s = 2;
   int fall_frame() const { return fall_; }  // the first frame a termination rule broke; -1: none so far
   const std::string& failure() const { return failure_; }
   const sim::FrameCheck& check(int f) const { return checks_[f]; }  // f < simulated_frames()

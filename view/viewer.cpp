@@ -247,28 +247,33 @@ void Viewer::timeline() {
   const ImVec2 p = ImGui::GetCursorScreenPos();
   const float bw = ImGui::GetContentRegionAvail().x, bh = h - 16;
   ImGui::InvisibleButton("bar", {bw, bh});
-  if (ImGui::IsItemActive()) {
-    clip_s = std::clamp((io.MousePos.x - p.x) / bw, 0.0f, 1.0f) * length_s();
-  }
+  const bool clicked = ImGui::IsItemClicked(), dragged = ImGui::IsItemActive() && !clicked;
+  if (dragged) clip_s = std::clamp((io.MousePos.x - p.x) / bw, 0.0f, 1.0f) * length_s();
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const float frames = static_cast<float>(std::max(1, t.frames() - 1));
   auto x = [&](int f) { return p.x + bw * std::clamp(f / frames, 0.0f, 1.0f); };
   dl->AddRectFilled(p, {p.x + bw, p.y + bh}, IM_COL32(40, 40, 40, 255));
   dl->AddRectFilled(p, {x(rollout->simulated_frames() - 1), p.y + 6}, IM_COL32(120, 120, 120, 255));
   const std::vector<Finding>& ms = show->findings.metrics;
-  int row = 0;
+  int row = 0, jump = -1;  // a click on a mark jumps to its start, elsewhere to where it is
   for (const Finding& m : ms) {
     if (m.begin < 0 || (m.verdict != "warn" && m.verdict != "fail")) continue;
     const float y0 = p.y + 8 + (row++ % 4) * (bh - 10) / 4;
     const ImU32 colour = m.verdict == "fail" ? IM_COL32(235, 70, 60, 255) : IM_COL32(240, 190, 50, 255);
     dl->AddRectFilled({x(m.begin), y0}, {std::max(x(m.begin) + 2, x(m.end)), y0 + (bh - 10) / 4 - 1}, colour);
-    if (io.MousePos.x >= x(m.begin) && io.MousePos.x <= x(m.end) && io.MousePos.y >= y0 && io.MousePos.y < y0 + (bh - 10) / 4 &&
-        ImGui::IsItemHovered()) {
-      ImGui::SetTooltip("%s %s: %.3g %s", m.id.c_str(), m.verdict.c_str(), m.value, m.unit.c_str());
-    }
+    const bool over = io.MousePos.x >= x(m.begin) - 2 && io.MousePos.x <= std::max(x(m.begin) + 2, x(m.end)) && io.MousePos.y >= y0 &&
+                      io.MousePos.y < y0 + (bh - 10) / 4;
+    if (over && ImGui::IsItemHovered()) ImGui::SetTooltip("%s %s: %.3g %s (click: its start)", m.id.c_str(), m.verdict.c_str(), m.value, m.unit.c_str());
+    if (over && clicked) jump = m.begin;
   }
   for (int fall : {show->findings.fall_frame, rollout->fall_frame()}) {
-    if (fall >= 0) dl->AddRectFilled({x(fall) - 1.5f, p.y}, {x(fall) + 1.5f, p.y + bh}, IM_COL32(0, 0, 0, 255));
+    if (fall < 0) continue;
+    dl->AddRectFilled({x(fall) - 1.5f, p.y}, {x(fall) + 1.5f, p.y + bh}, IM_COL32(0, 0, 0, 255));
+    if (clicked && std::abs(io.MousePos.x - x(fall)) < 4) jump = fall;
+  }
+  if (clicked) {
+    clip_s = jump >= 0 ? (jump + 0.5) * t.frame_time_s() : std::clamp((io.MousePos.x - p.x) / bw, 0.0f, 1.0f) * length_s();
+    playing = jump >= 0 ? false : playing;
   }
   const float head = x(frame());
   dl->AddTriangleFilled({head - 6, p.y}, {head + 6, p.y}, {head, p.y + 9}, IM_COL32(255, 255, 255, 255));
