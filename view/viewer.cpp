@@ -85,7 +85,7 @@ struct Viewer {
     clip_s = (f + 0.5) * target().frame_time_s();
   }
 
-  void key(int k, int mods) {
+  void key(int k) {  // '?' comes as a character (its key differs by layout): the char callback
     Overlays& v = o.overlays;
     switch (k) {
       case GLFW_KEY_SPACE: playing = !playing; break;
@@ -107,7 +107,6 @@ struct Viewer {
       case GLFW_KEY_T: v.trails = !v.trails; break;
       case GLFW_KEY_J: v.limits = !v.limits; break;
       case GLFW_KEY_H: o.panels = !o.panels; break;
-      case GLFW_KEY_SLASH: if (mods & GLFW_MOD_SHIFT) help = !help; break;
       case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(window, GLFW_TRUE); break;
       default: break;
     }
@@ -230,7 +229,23 @@ void Viewer::panels() {
   if (help) {
     ImGui::SetNextWindowPos({360, 10}, ImGuiCond_FirstUseEver);
     ImGui::Begin("Keys", &help, ImGuiWindowFlags_AlwaysAutoResize);
-    ImGui::TextUnformatted(viewer_help());
+    // Each line of the help is "KEYS   what they do": two columns (the font is proportional).
+    if (ImGui::BeginTable("keys", 2)) {
+      const std::string text = viewer_help();
+      for (size_t at = 0; at < text.size();) {
+        const size_t end = std::min(text.find('\n', at), text.size());
+        const std::string line = text.substr(at, end - at);
+        const size_t gap = line.find("  ");
+        const size_t what = gap == std::string::npos ? gap : line.find_first_not_of(' ', gap);
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(line.substr(0, gap).c_str());
+        ImGui::TableNextColumn();
+        if (what != std::string::npos) ImGui::TextUnformatted(line.substr(what).c_str());
+        at = end + 1;
+      }
+      ImGui::EndTable();
+    }
     ImGui::End();
   }
 }
@@ -286,7 +301,7 @@ Viewer* of(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer
 void install_callbacks(GLFWwindow* window) {
   glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
     ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
-    if (action != GLFW_RELEASE && !ImGui::GetIO().WantCaptureKeyboard) of(w)->key(key, mods);
+    if (action != GLFW_RELEASE && !ImGui::GetIO().WantCaptureKeyboard) of(w)->key(key);
   });
   glfwSetCharCallback(window, [](GLFWwindow* w, unsigned int c) {
     ImGui_ImplGlfw_CharCallback(w, c);

@@ -59,6 +59,17 @@ TEST(CliRender, ASheetOfABuiltinGaitTheSameTwice) {
   fs::remove(a), fs::remove(b);
 }
 
+TEST(CliRender, RetargetsFirstWithAMethodAndShowsTheSourceBeside) {
+  const std::string out = tmp("method.png");
+  const Result r = run("render builtin:human-walk --creature dog --method gait --sheet 2 --size 160x120 -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(png_size(out), std::make_pair(2 * 160 + 2, 120));
+  const Result bad = run("render builtin:human-walk --method gait -o " + out);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--creature"), std::string::npos) << bad.err;
+  fs::remove(out);
+}
+
 TEST(CliRender, EveryFrameToAFolder) {
   const std::string dir = tmp("frames") + "/";
   fs::remove_all(dir);
