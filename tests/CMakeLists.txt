@@ -9,7 +9,7 @@ target_compile_definitions(motion_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURR
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(motion_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
-add_executable(cli_tests app/cli_test.cpp app/cli_retarget_test.cpp app/cli_view_test.cpp)
+add_executable(cli_tests app/cli_test.cpp app/cli_retarget_test.cpp app/cli_view_test.cpp app/cli_synth_test.cpp)
 target_link_libraries(cli_tests PRIVATE puppetry::motion nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PUPPETRY_BIN="$<TARGET_FILE:puppetry>")
@@ -72,3 +72,9 @@ target_link_libraries(view_tests PRIVATE puppetry::view GTest::gtest_main)
 target_compile_definitions(view_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(view_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+add_executable(synth_tests synth/synth_test.cpp)
+target_link_libraries(synth_tests PRIVATE puppetry::synth puppetry::models GTest::gtest_main)
+target_compile_definitions(synth_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(synth_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

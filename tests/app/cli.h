@@ -39,6 +39,13 @@ inline Result run_with(const std::string& prefix, const std::string& args) {
 
 inline Result run(const std::string& args) { return run_with("", args); }
 
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 inline std::string tmp(const std::string& name) { return (fs::temp_directory_path() / ("puppetry_cli_" + name)).string(); }
 
 }  // namespace puppetry::test

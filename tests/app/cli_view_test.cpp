@@ -14,16 +14,10 @@ namespace {
 
 using puppetry::test::Result;
 using puppetry::test::run;
+using puppetry::test::slurp;
 using puppetry::test::run_with;
 using puppetry::test::tmp;
 namespace fs = std::filesystem;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A PNG's width and height, from its header.
 std::pair<int, int> png_size(const std::string& path) {

@@ -24,6 +24,7 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"validate", {"motion", "models", "sim", "metrics", "transfer"}},
     {"retarget", {"motion", "models", "metrics", "transfer"}},
     {"view", {"motion", "models", "sim", "metrics", "transfer", "validate"}},
+    {"synth", {"motion", "models", "metrics", "transfer"}},
 };
 
 TEST(Layering, EachLibraryIncludesOnlyTheOnesBelowIt) {
@@ -51,7 +52,7 @@ TEST(Layering, EachLibraryIncludesOnlyTheOnesBelowIt) {
 // OpenGL, EGL and the window system stay in view/: the simulator and the validation run headless.
 TEST(Layering, OnlyTheViewTouchesOpenGl) {
   const std::regex gl("#include <(GL|EGL|GLFW|imgui)[/.]");
-  for (const std::string folder : {"motion", "models", "sim", "metrics", "transfer", "validate", "retarget"}) {
+  for (const std::string folder : {"motion", "models", "sim", "metrics", "transfer", "validate", "retarget", "synth"}) {
     for (const auto& e : fs::directory_iterator(fs::path(PUPPETRY_SOURCE_DIR) / folder)) {
       std::ifstream in(e.path());
       std::string line;

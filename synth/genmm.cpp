@@ -1,0 +1,381 @@
+#include "synth/genmm.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "motion/contacts.h"
+#include "motion/edit.h"
+#include "motion/error.h"
+#include "motion/quat.h"
+#include "motion/roles.h"
+
+namespace puppetry::synth {
+
+bool SynthesisOptions::Validate(std::string* why) const {
+  auto bad = [why](const std::string& w) { return (why ? *why = w : w), false; };
+  if (!(seconds > 0) || seconds > 3600) return bad("--seconds: more than 0 and at most 3600");
+  if (patch_frames < 3 || patch_frames > 101 || patch_frames % 2 == 0) return bad("--patch: an odd number of frames from 3 to 101");
+  if (!(pyramid_factor > 0.3) || pyramid_factor >= 1) return bad("pyramid factor: above 0.3 and below 1");
+  if (!(coarse_ratio > 0) || coarse_ratio > 1) return bad("coarse ratio: above 0 and at most 1");
+  if (iterations < 1 || iterations > 50) return bad("iterations: from 1 to 50");
+  if (!(alpha > 0)) return bad("alpha: above 0");
+  if (pca_dims < 0) return bad("PCA dimensions: 0 (none) or more");
+  if (!(fps >= 0) || fps > 1000) return bad("--fps: from 0 (the exemplars' own) to 1000");
+  return true;
+}
+
+namespace {
+
+using Features = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;  // [frame, channel]
+
+// Channels: the root's world velocity x, z (meters a frame) and height, then each joint's local
+// rotation in 6D (the root's is its world rotation), as GenMM represents motion.
+constexpr int kRootChannels = 3;
+
+Features features_of(const motion::Motion& m) {
+  const int F = m.frame_count(), J = m.joint_count();
+  Features x(F, kRootChannels + 6 * J);
+  for (int f = 0; f < F; ++f) {
+    const motion::Vec3& p = m.root_position(f);
+    const motion::Vec3& next = m.root_position(std::min(f + 1, F - 1));
+    const motion::Vec3& prev = m.root_position(std::max(f - 1, 0));
+    const double span = std::max(1, std::min(f + 1, F - 1) - std::max(f - 1, 0));
+    x(f, 0) = static_cast<float>((next.x() - prev.x()) / span);
+    x(f, 1) = static_cast<float>(p.y());
+    x(f, 2) = static_cast<float>((next.z() - prev.z()) / span);
+    for (int j = 0; j < J; ++j) {
+      const std::array<double, 6> r = motion::to_6d(m.rotation(f, j));
+      for (int k = 0; k < 6; ++k) x(f, kRootChannels + 6 * j + k) = static_cast<float>(r[k]);
+    }
+  }
+  return x;
+}
+
+// `x` at `frames` frames by linear interpolation over the same span of time.
+Features resample(const Features& x, int frames) {
+  Features y(frames, x.cols());
+  const int F = static_cast<int>(x.rows());
+  for (int i = 0; i < frames; ++i) {
+    const double t = frames == 1 ? 0 : static_cast<double>(i) * (F - 1) / (frames - 1);
+    const int a = std::min(static_cast<int>(t), F - 1), b = std::min(a + 1, F - 1);
+    const float w = static_cast<float>(t - a);
+    y.row(i) = (1 - w) * x.row(a) + w * x.row(b);
+  }
+  return y;
+}
+
+// Runs job(0 … blocks − 1) on up to `threads` threads.
+template <typename Job>
+void run_blocks(int blocks, int threads, const Job& job) {
+  const int T = std::max(1, std::min(threads, blocks));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < T; ++t) {
+    pool.emplace_back([&, t]() {
+      for (int b = t; b < blocks; b += T) job(b);
+    });
+  }
+  for (std::thread& th : pool) th.join();
+}
+
+// Patches of `p` frames, flattened, one per row: every start of each clip (they never cross clips),
+// or with `wrap` every start of a looping sequence.
+Features patches(const std::vector<Features>& clips, int p, bool wrap, std::vector<std::pair<int, int>>* origin = nullptr) {
+  int rows = 0;
+  for (const Features& c : clips) rows += wrap ? static_cast<int>(c.rows()) : static_cast<int>(c.rows()) - p + 1;
+  const int C = static_cast<int>(clips[0].cols());
+  Features out(rows, static_cast<Eigen::Index>(p) * C);
+  int r = 0;
+  for (size_t ci = 0; ci < clips.size(); ++ci) {
+    const Features& c = clips[ci];
+    const int L = static_cast<int>(c.rows()), starts = wrap ? L : L - p + 1;
+    for (int s = 0; s < starts; ++s, ++r) {
+      for (int k = 0; k < p; ++k) out.block(r, static_cast<Eigen::Index>(k) * C, 1, C) = c.row((s + k) % L);
+      if (origin) origin->push_back({static_cast<int>(ci), s});
+    }
+  }
+  return out;
+}
+
+// For each query row, the key row of least distance normalised by that key's best distance to any
+// query (GenMM's bidirectional similarity: a key already matched closely costs more to reuse).
+std::vector<int> nearest_keys(const Features& q, const Features& k, float alpha, int threads) {
+  const Eigen::Index N = q.rows(), M = k.rows();
+  const Eigen::VectorXf qn = q.rowwise().squaredNorm(), kn = k.rowwise().squaredNorm();
+  Eigen::MatrixXf d(N, M);  // column-major: a column per key
+  // A fixed number of row blocks, whatever the threads: the same products, so the same matches.
+  constexpr int kBlocks = 4;
+  run_blocks(kBlocks, threads, [&](int t) {
+    const Eigen::Index a = N * t / kBlocks, b = N * (t + 1) / kBlocks;
+    if (b <= a) return;
+    Eigen::MatrixXf block = -2.0f * (q.middleRows(a, b - a) * k.transpose());
+    block.colwise() += qn.segment(a, b - a);
+    block.rowwise() += kn.transpose();
+    d.middleRows(a, b - a) = block.cwiseMax(0.0f);
+  });
+  const Eigen::RowVectorXf least = d.colwise().minCoeff();
+  std::vector<int> nn(N);
+  const Eigen::RowVectorXf scale = (least.array() + alpha).inverse();
+  for (Eigen::Index i = 0; i < N; ++i) {
+    Eigen::Index j = 0;
+    (d.row(i).array() * scale.array()).minCoeff(&j);
+    nn[i] = static_cast<int>(j);
+  }
+  return nn;
+}
+
+// The first `dims` principal directions of `keys`' rows (D × dims, orthonormal) and their mean.
+struct Basis {
+  Eigen::RowVectorXf mean;
+  Features axes;  // D × dims
+};
+Basis principal_axes(const Features& keys, int dims) {
+  // A randomised range finder with one power iteration (Halko et al. 2011): two passes over the
+  // keys instead of an eigensolver over them; the same seed every time, so the same axes.
+  Basis b;
+  b.mean = keys.colwise().mean();
+  const Eigen::MatrixXf centred = keys.rowwise() - b.mean;
+  const Eigen::Index D = keys.cols(), l = std::min<Eigen::Index>(dims + 8, std::min(D, keys.rows()));
+  std::mt19937 rng(12345);
+  std::normal_distribution<float> normal;
+  Eigen::MatrixXf omega(D, l);
+  for (Eigen::Index i = 0; i < omega.size(); ++i) omega.data()[i] = normal(rng);
+  Eigen::MatrixXf y = centred.transpose() * (centred * omega);
+  y = Eigen::HouseholderQR<Eigen::MatrixXf>(y).householderQ() * Eigen::MatrixXf::Identity(D, l);
+  y = centred.transpose() * (centred * y);
+  const Eigen::MatrixXf q = Eigen::HouseholderQR<Eigen::MatrixXf>(y).householderQ() * Eigen::MatrixXf::Identity(D, l);
+  Eigen::JacobiSVD<Eigen::MatrixXf> svd(centred * q, Eigen::ComputeThinV);
+  b.axes = q * svd.matrixV().leftCols(std::min<Eigen::Index>(dims, l));
+  return b;
+}
+
+// Every patch of `clips` (as patches() lays them out) in the basis, without building the patches:
+// a patch's projection is the sum over its frames k of frame(s + k) times the axes' rows for k.
+Features project_patches(const std::vector<Features>& clips, int p, bool wrap, const Basis& b, int threads) {
+  const Eigen::Index C = clips[0].cols(), dims = b.axes.cols();
+  int rows = 0;
+  for (const Features& c : clips) rows += wrap ? static_cast<int>(c.rows()) : static_cast<int>(c.rows()) - p + 1;
+  // The patch's frames in two shares, each summed on its own (a thread each), then added: the
+  // same sums whatever the threads.
+  constexpr int T = 2;
+  std::vector<Features> share(T, Features::Zero(rows, dims));
+  run_blocks(T, threads, [&](int t) {
+    Features part;
+    for (int k = t; k < p; k += T) {
+      Eigen::Index r = 0;
+      for (const Features& c : clips) {
+        const Eigen::Index L = c.rows(), starts = wrap ? L : L - p + 1;
+        part.noalias() = c * b.axes.middleRows(static_cast<Eigen::Index>(k) * C, C);  // L × dims
+        for (Eigen::Index s = 0; s < starts; ++s) share[t].row(r + s) += part.row((s + k) % L);
+        r += starts;
+      }
+    }
+  });
+  share[0] += share[1];
+  share[0].rowwise() -= b.mean * b.axes;
+  return share[0];
+}
+
+// Each frame the mean of the matched patches over it.
+Features vote(const Features& keys, const std::vector<int>& nn, int frames, int p, int C, bool wrap) {
+  Features out = Features::Zero(frames, C);
+  Eigen::VectorXf count = Eigen::VectorXf::Zero(frames);
+  for (size_t i = 0; i < nn.size(); ++i) {
+    for (int k = 0; k < p; ++k) {
+      const int t = wrap ? static_cast<int>((i + k) % frames) : static_cast<int>(i) + k;
+      out.row(t) += keys.block(nn[i], static_cast<Eigen::Index>(k) * C, 1, C);
+      count[t] += 1;
+    }
+  }
+  for (int t = 0; t < frames; ++t) out.row(t) /= std::max(1.0f, count[t]);
+  return out;
+}
+
+void check_exemplars(const std::vector<motion::Motion>& ex, int p) {
+  if (ex.empty()) throw motion::Error("synthesize: give at least one exemplar");
+  const motion::Skeleton& s = ex[0].skeleton;
+  for (size_t i = 0; i < ex.size(); ++i) {
+    const std::string name = "exemplar " + std::to_string(i + 1);
+    if (ex[i].frame_count() < 2 * p) {
+      throw motion::Error(name + ": " + std::to_string(ex[i].frame_count()) + " frames, shorter than two patches (" +
+                          std::to_string(2 * p) + ")");
+    }
+    if (ex[i].joint_count() != s.joint_count()) throw motion::Error(name + ": another skeleton (" + std::to_string(ex[i].joint_count()) + " joints, the first has " + std::to_string(s.joint_count()) + ")");
+    for (int j = 0; j < s.joint_count(); ++j) {
+      if (ex[i].skeleton.joints[j].name != s.joints[j].name || ex[i].skeleton.joints[j].parent != s.joints[j].parent) {
+        throw motion::Error(name + ": another skeleton (joint " + std::to_string(j) + " is " + ex[i].skeleton.joints[j].name +
+                            ", the first exemplar's is " + s.joints[j].name + ")");
+      }
+    }
+    if (std::abs(ex[i].frame_time_s - ex[0].frame_time_s) > 1e-6) {
+      throw motion::Error(name + ": another frame rate (" + std::to_string(ex[i].fps()) + " fps; resample it to " + std::to_string(ex[0].fps()) + ")");
+    }
+  }
+}
+
+}  // namespace
+
+Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOptions& o) {
+  std::string why;
+  if (!o.Validate(&why)) throw motion::Error(why);
+  const int p = o.patch_frames;
+  if (given.empty()) throw motion::Error("synthesize: give at least one exemplar");
+  check_exemplars(given, 2);  // one skeleton, one rate; their length is checked at the matching rate
+  const double rate = given[0].fps();
+  const bool resampled = o.fps > 0 && rate > 1.25 * o.fps;
+  std::vector<motion::Motion> resampled_exemplars;
+  if (resampled) {
+    for (const motion::Motion& m : given) resampled_exemplars.push_back(motion::resample(m, o.fps));
+  }
+  const std::vector<motion::Motion>& exemplars = resampled ? resampled_exemplars : given;
+  check_exemplars(exemplars, p);
+  const auto start = std::chrono::steady_clock::now();
+  const motion::Motion& first = exemplars[0];
+  // At the matching rate, a frame more than the length, so that the output at the exemplars' rate
+  // can be cut to exactly the frames asked for.
+  const int wanted = std::max(2, static_cast<int>(std::lround(o.seconds * rate)));
+  const int frames = resampled ? std::max(2 * p, static_cast<int>(std::ceil(o.seconds / first.frame_time_s)) + 1) : std::max(2 * p, wanted);
+  const int threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+
+  // Features, the root's channels scaled to weigh like a joint's rotation.
+  std::vector<Features> ex;
+  int shortest = 1 << 30, total = 0;
+  const motion::Roles roles = motion::detect_roles(exemplars[0]);
+  const std::vector<int> feet = roles.feet();
+  for (const motion::Motion& m : exemplars) {
+    Features x = features_of(m);
+    const motion::ContactLabels labels = motion::label_contacts(m, roles);
+    x.conservativeResize(Eigen::NoChange, x.cols() + static_cast<Eigen::Index>(feet.size()));
+    for (size_t k = 0; k < feet.size(); ++k)
+      for (int f = 0; f < m.frame_count(); ++f) x(f, x.cols() - feet.size() + k) = labels.in_contact(static_cast<int>(k), f);
+    ex.push_back(std::move(x));
+    shortest = std::min(shortest, m.frame_count()), total += m.frame_count();
+  }
+  const int C = static_cast<int>(ex[0].cols());
+  const int J = first.joint_count(), rotation_end = kRootChannels + 6 * J;  // then the contacts
+  Eigen::RowVectorXf mean = Eigen::RowVectorXf::Zero(C), scale = Eigen::RowVectorXf::Ones(C);
+  {
+    Features all(total, C);
+    int r = 0;
+    for (const Features& e : ex) all.middleRows(r, e.rows()) = e, r += static_cast<int>(e.rows());
+    const Eigen::RowVectorXf m = all.colwise().mean();
+    const Eigen::RowVectorXf sd = ((all.rowwise() - m).array().square().colwise().mean()).sqrt();
+    const float rotation_sd = J > 0 ? sd.segment(kRootChannels, 6 * J).mean() : 1.0f;
+    for (int c = 0; c < C; ++c) {
+      if (c >= kRootChannels && c < rotation_end) continue;  // the rotations as they are
+      mean[c] = m[c];
+      scale[c] = sd[c] > 1e-6f ? rotation_sd / sd[c] : 0.0f;
+    }
+    for (Features& e : ex) e = (e.rowwise() - mean).array().rowwise() * scale.array();
+  }
+
+  // The pyramid: from the coarsest level, whose shortest exemplar is coarse_ratio of its length
+  // (and two patches at least), to the exemplars themselves.
+  int levels = 1;
+  while (levels < 20 && std::pow(o.pyramid_factor, levels) >= o.coarse_ratio &&
+         shortest * std::pow(o.pyramid_factor, levels) >= 2 * p) {
+    ++levels;
+  }
+  std::mt19937_64 rng(o.seed);
+  Features syn;
+  std::vector<int> nn;
+  Features keys;
+  std::vector<std::pair<int, int>> key_origin;
+  for (int level = levels - 1; level >= 0; --level) {
+    const double f = std::pow(o.pyramid_factor, level);
+    std::vector<Features> ex_level;
+    for (const Features& e : ex) ex_level.push_back(resample(e, std::max(2 * p, static_cast<int>(std::lround(e.rows() * f)))));
+    const int L = std::max(2 * p, static_cast<int>(std::lround(frames * f)));
+    key_origin.clear();
+    keys = patches(ex_level, p, false, &key_origin);
+    if (syn.rows() == 0) {
+      // Random exemplar pieces of one to two patches, end to end: where the coarse matching starts.
+      syn.resize(L, C);
+      std::uniform_int_distribution<int> which(0, static_cast<int>(ex_level.size()) - 1);
+      for (int t = 0; t < L;) {
+        const Features& e = ex_level[which(rng)];
+        const int len = std::min<int>(L - t, std::uniform_int_distribution<int>(p, 2 * p)(rng));
+        const int from = std::uniform_int_distribution<int>(0, static_cast<int>(e.rows()) - len)(rng);
+        syn.middleRows(t, len) = e.middleRows(from, len);
+        t += len;
+      }
+    } else {
+      syn = resample(syn, L);
+    }
+    const bool reduce = o.pca_dims > 0 && o.pca_dims < keys.cols() && o.pca_dims < keys.rows();
+    const Basis basis = reduce ? principal_axes(keys, o.pca_dims) : Basis{};
+    const Features reduced_keys = reduce ? project_patches(ex_level, p, false, basis, threads) : Features();
+    for (int it = 0; it < o.iterations; ++it) {
+      nn = reduce ? nearest_keys(project_patches({syn}, p, o.loop, basis, threads), reduced_keys, static_cast<float>(o.alpha), threads)
+                  : nearest_keys(patches({syn}, p, o.loop), keys, static_cast<float>(o.alpha), threads);
+      syn = vote(keys, nn, L, p, C, o.loop);
+    }
+  }
+
+  // Back to a motion: rotations from 6D, the root's path integrated from its velocity.
+  Synthesis out;
+  motion::Motion& m = out.motion;
+  m = motion::rest_motion(first.skeleton, frames, first.frame_time_s);
+  auto channel = [&](int t, int c) { return scale[c] > 0 ? syn(t, c) / scale[c] + mean[c] : mean[c]; };
+  out.feet = feet;
+  out.contact.assign(feet.size() * frames, 0);
+  for (size_t k = 0; k < feet.size(); ++k)
+    for (int t = 0; t < frames; ++t) out.contact[k * frames + t] = channel(t, rotation_end + static_cast<int>(k)) > 0.5;
+  for (int t = 0; t < frames; ++t) {
+    for (int j = 0; j < J; ++j) {
+      std::array<double, 6> r;
+      for (int k = 0; k < 6; ++k) r[k] = syn(t, kRootChannels + 6 * j + k);
+      m.rotation(t, j) = motion::from_6d(r);
+      if (j > 0) m.translation(t, j) = first.translation(0, j);  // position channels below the root: as the first frame
+    }
+    const motion::Vec3 previous = t == 0 ? first.root_position(0) : m.root_position(t - 1);
+    const double vx = channel(t, 0), vz = channel(t, 2);
+    m.translation(t, 0) = {t == 0 ? previous.x() : previous.x() + vx, channel(t, 1), t == 0 ? previous.z() : previous.z() + vz};
+  }
+  out.source_frame.resize(frames);
+  const int queries = static_cast<int>(nn.size());
+  for (int t = 0; t < frames; ++t) {
+    // The patch starting here (or the last one) and its offset into the exemplar.
+    const int i = std::min(t, queries - 1), k = t - i;
+    out.source_frame[t] = {key_origin[nn[i]].first, key_origin[nn[i]].second + k};
+  }
+  std::vector<std::vector<char>> used;
+  for (const motion::Motion& e : exemplars) used.emplace_back(e.frame_count(), 0);
+  int covered = 0;
+  for (int i : nn) {
+    const auto [clip, from] = key_origin[i];
+    for (int k = 0; k < p; ++k) {
+      char& u = used[clip][std::min(from + k, static_cast<int>(used[clip].size()) - 1)];
+      covered += !u, u = 1;
+    }
+  }
+  out.summary.coverage = static_cast<double>(covered) / total;
+  if (resampled) {  // back to the exemplars' rate; which frame each came from, by time
+    const double ratio = rate / m.fps();
+    m = motion::resample(m, rate);
+    if (m.frame_count() > wanted) m = motion::crop(m, 0, wanted);
+    std::vector<std::pair<int, int>> at_rate(m.frame_count());
+    for (int t = 0; t < m.frame_count(); ++t) {
+      const auto [clip, frame] = out.source_frame[std::min<int>(static_cast<int>(t / ratio), frames - 1)];
+      at_rate[t] = {clip, std::min(static_cast<int>(std::lround(frame * ratio)), given[clip].frame_count() - 1)};
+    }
+    out.source_frame = std::move(at_rate);
+    std::vector<uint8_t> contact(feet.size() * m.frame_count());
+    for (size_t k = 0; k < feet.size(); ++k)
+      for (int t = 0; t < m.frame_count(); ++t)
+        contact[k * m.frame_count() + t] = out.contact[k * frames + std::min<int>(static_cast<int>(t / ratio), frames - 1)];
+    out.contact = std::move(contact);
+  }
+  out.summary.frames = m.frame_count();
+  out.summary.levels = levels;
+  out.summary.exemplar_frames = 0;
+  for (const motion::Motion& e : given) out.summary.exemplar_frames += e.frame_count();
+  out.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace puppetry::synth

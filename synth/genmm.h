@@ -1,0 +1,62 @@
+// Example-based motion synthesis after GenMM (Li et al., SIGGRAPH 2023): new motion of any length
+// from a few clips of one skeleton, without training. A pyramid of the exemplars is matched coarse
+// to fine: at each level every patch of the motion being made takes its nearest exemplar patch
+// under bidirectional similarity (a distance normalised by how well that exemplar patch is already
+// covered), and each frame becomes the mean of the patches over it.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "motion/motion.h"
+
+namespace puppetry::synth {
+
+struct SynthesisOptions {
+  double seconds = 10;          // of the output
+  uint64_t seed = 1;
+  int patch_frames = 11;        // at every level, at `fps`
+  // Frames a second the matching runs at: a patch should span a fraction of a step whatever the
+  // capture rate (11 frames at 120 fps is 0.09 s, and a CMU walk came out jittering); exemplars
+  // above it are resampled to it, and the output back to the exemplars' rate. 0: theirs.
+  double fps = 30;
+  double pyramid_factor = 0.75; // each level's length over the next finer one's
+  double coarse_ratio = 0.2;    // the coarsest level's length over the exemplars' (not under 2 patches)
+  int iterations = 3;           // match-and-vote rounds per level
+  double alpha = 0.01;          // bidirectional similarity: small favours covering every exemplar patch
+  // Patches are compared in their first this many principal components (of the exemplar's patches
+  // at each level; 0: in full). 64 kept the matches and cut the distance products fourfold.
+  int pca_dims = 64;
+  bool loop = false;            // the output's end runs on into its start
+  int threads = 0;              // for the distance products (0: the hardware's)
+  bool Validate(std::string* why) const;
+};
+
+struct SynthesisSummary {
+  int frames = 0, levels = 0;
+  int exemplar_frames = 0;      // of all exemplars
+  double seconds = 0;           // wall clock of the synthesis (not of foot locking)
+  // Share of the exemplars' frames inside some output patch's nearest exemplar patch at the finest
+  // level: how much of the exemplars the output uses (GenMM's matches, not GANimator's threshold).
+  double coverage = 0;
+};
+
+struct Synthesis {
+  motion::Motion motion;        // on the first exemplar's skeleton, at the exemplars' frame rate
+  SynthesisSummary summary;
+  // [frame]: which exemplar frame each output frame last copied most from (exemplar index, frame);
+  // what coverage and diversity are measured on.
+  std::vector<std::pair<int, int>> source_frame;
+  // The exemplars' foot contacts carried along as channels, as GenMM does, so that the output's
+  // stances are the exemplars' and not guessed from its (blurred) feet: the feet (joints) and
+  // [foot * frames + frame] 1 down. No feet found: both empty.
+  std::vector<int> feet;
+  std::vector<uint8_t> contact;
+};
+
+// `exemplars`: canonical clips (meters, Y-up) of one skeleton (same joint names and parents) and one
+// frame rate, each at least two patches long at the matching rate. Throws motion::Error naming the exemplar otherwise.
+// The same exemplars, options and seed give the same motion.
+Synthesis synthesize(const std::vector<motion::Motion>& exemplars, const SynthesisOptions& options);
+
+}  // namespace puppetry::synth

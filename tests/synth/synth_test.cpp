@@ -1,0 +1,152 @@
+// Example-based synthesis: the length asked for, the exemplar's skeleton and poses, the same
+// motion for the same seed, other motion for another, loops that close, and exemplars refused by name.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "models/creature.h"
+#include "models/gait.h"
+#include "motion/contacts.h"
+#include "motion/edit.h"
+#include "motion/fk.h"
+#include "motion/error.h"
+#include "motion/roles.h"
+#include "synth/feet.h"
+#include "synth/genmm.h"
+#include "../test_data.h"
+
+namespace puppetry {
+namespace {
+
+motion::Motion gait(const std::string& creature, const std::string& name, double seconds) {
+  models::GaitOptions o;
+  o.gait = name;
+  o.seconds = seconds;
+  return models::generate_gait(models::load_creature(creature), o).motion;
+}
+
+// How far the output strays from every pose the exemplar holds: for each frame of `a`, the mean
+// joint angle to the nearest frame of `b`; the mean of those.
+double stray_from_exemplar_rad(const motion::Motion& a, const motion::Motion& b) {
+  double sum = 0;
+  int n = 0;
+  for (int f = 0; f < a.frame_count(); f += 7) {
+    double best = 1e9;
+    for (int g = 0; g < b.frame_count(); ++g) {
+      double d = 0;
+      for (int j = 1; j < a.joint_count(); ++j) d += motion::angle_between(a.rotation(f, j), b.rotation(g, j)) / (a.joint_count() - 1);
+      best = std::min(best, d);
+    }
+    sum += best, ++n;
+  }
+  return sum / n;
+}
+
+bool same_rotations(const motion::Motion& a, const motion::Motion& b) {
+  for (size_t i = 0; i < a.rotations.size(); ++i) {
+    const motion::Quat &p = a.rotations[i], &q = b.rotations[i];
+    if (p.w != q.w || p.x != q.x || p.y != q.y || p.z != q.z) return false;
+  }
+  return a.rotations.size() == b.rotations.size();
+}
+
+TEST(Synthesis, MakesTheLengthAskedForFromTheExemplarsPoses) {
+  const motion::Motion walk = gait("dog", "walk", 4);
+  synth::SynthesisOptions o;
+  o.seconds = 12;
+  const synth::Synthesis s = synth::synthesize({walk}, o);
+  EXPECT_EQ(s.motion.frame_count(), static_cast<int>(std::lround(12 / walk.frame_time_s)));
+  EXPECT_EQ(s.motion.joint_count(), walk.joint_count());
+  EXPECT_NO_THROW(s.motion.validate());
+  EXPECT_GT(s.summary.coverage, 0.9);
+  // Its poses near ones the exemplar holds (voting averages patches, which blurs a little): far
+  // nearer than the rest pose, which the dog's walk is never far from.
+  const double strays = stray_from_exemplar_rad(s.motion, walk);
+  EXPECT_LT(strays, 0.05) << strays;
+  const double rest = stray_from_exemplar_rad(motion::rest_motion(walk.skeleton, 20, walk.frame_time_s), walk);
+  EXPECT_GT(rest, 3 * strays) << rest;
+  // It walks on: the root travels about as fast as the exemplar's.
+  const double ex_speed = (walk.root_position(walk.frame_count() - 1) - walk.root_position(0)).norm() / walk.duration_s();
+  const double speed = (s.motion.root_position(s.motion.frame_count() - 1) - s.motion.root_position(0)).norm() / s.motion.duration_s();
+  EXPECT_NEAR(speed / ex_speed, 1.0, 0.25);
+}
+
+TEST(Synthesis, TheSameSeedTheSameMotionAnotherSeedAnother) {
+  const motion::Motion trot = gait("dog", "trot", 3);
+  synth::SynthesisOptions o;
+  o.seconds = 6;
+  const synth::Synthesis a = synth::synthesize({trot}, o), b = synth::synthesize({trot}, o);
+  o.threads = 1;
+  const synth::Synthesis one_thread = synth::synthesize({trot}, o);
+  o.seed = 2;
+  const synth::Synthesis c = synth::synthesize({trot}, o);
+  EXPECT_TRUE(same_rotations(a.motion, b.motion));
+  EXPECT_TRUE(same_rotations(a.motion, one_thread.motion)) << "the threads do not change the sums";
+  double other = 0;
+  for (size_t i = 0; i < a.motion.rotations.size(); ++i) other = std::max(other, motion::angle_between(a.motion.rotations[i], c.motion.rotations[i]));
+  EXPECT_GT(other, 0.05);
+}
+
+TEST(Synthesis, ALoopEndsWhereItStarts) {
+  const motion::Motion walk = gait("human", "walk", 4);
+  synth::SynthesisOptions o;
+  o.seconds = 5;
+  o.loop = true;
+  const motion::Motion m = synth::synthesize({walk}, o).motion;
+  const int last = m.frame_count() - 1;
+  double step_across = 0, typical = 0;
+  for (int j = 1; j < m.joint_count(); ++j) {
+    step_across = std::max(step_across, motion::angle_between(m.rotation(last, j), m.rotation(0, j)));
+    typical = std::max(typical, motion::angle_between(m.rotation(last / 2, j), m.rotation(last / 2 + 1, j)));
+  }
+  EXPECT_LT(step_across, 3 * typical + 0.02) << "the seam is no bigger a step than any other";
+}
+
+TEST(Synthesis, SeveralExemplarsAndLockedFeet) {
+  const motion::Motion walk = gait("dog", "walk", 3), trot = gait("dog", "trot", 3);
+  synth::SynthesisOptions o;
+  o.seconds = 8;
+  synth::Synthesis s = synth::synthesize({walk, trot}, o);
+  bool from_walk = false, from_trot = false;
+  for (const auto& [clip, frame] : s.source_frame) from_walk |= clip == 0, from_trot |= clip == 1;
+  EXPECT_TRUE(from_walk && from_trot) << "both exemplars are used";
+  const motion::IkSummary ik = synth::lock_feet(s.motion, walk, s.contact);
+  EXPECT_GT(ik.frames, 0);
+  EXPECT_LT(ik.mean_miss_m, 0.01);
+  // Locked: a foot the labels put down barely moves while it is down.
+  const motion::Roles roles = models::load_creature("dog").roles();
+  const motion::ContactLabels labels = motion::label_contacts(s.motion, roles);
+  const motion::Poses poses = motion::forward_kinematics(s.motion);
+  double slide = 0;
+  int down = 0;
+  for (size_t k = 0; k < labels.feet.size(); ++k) {
+    for (int f = 1; f < labels.frames; ++f) {
+      if (!labels.in_contact(static_cast<int>(k), f) || !labels.in_contact(static_cast<int>(k), f - 1)) continue;
+      const motion::Vec3 d = poses.position(f, labels.feet[k]) - poses.position(f - 1, labels.feet[k]);
+      slide += std::hypot(d.x(), d.z()), ++down;
+    }
+  }
+  EXPECT_LT(slide / std::max(1, down) / s.motion.frame_time_s, 0.1) << "mean speed of planted feet, m/s";
+}
+
+TEST(Synthesis, RefusesWhatItCannotUse) {
+  const motion::Motion dog = gait("dog", "walk", 2), human = gait("human", "walk", 2);
+  synth::SynthesisOptions o;
+  auto message = [&](const std::vector<motion::Motion>& ex, const synth::SynthesisOptions& opt) {
+    try {
+      synth::synthesize(ex, opt);
+    } catch (const motion::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message({dog, human}, o).find("exemplar 2: another skeleton"), std::string::npos);
+  EXPECT_NE(message({motion::crop(dog, 0, 15)}, o).find("shorter than two patches"), std::string::npos);
+  o.seconds = 0;
+  EXPECT_NE(message({dog}, o).find("--seconds"), std::string::npos);
+  o.seconds = 5, o.patch_frames = 10;
+  EXPECT_NE(message({dog}, o).find("--patch"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace puppetry
