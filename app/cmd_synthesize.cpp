@@ -10,6 +10,7 @@
 #include "motion/file_io.h"
 #include "synth/feet.h"
 #include "synth/genmm.h"
+#include "synth/quality.h"
 
 namespace puppetry::app {
 
@@ -78,6 +79,42 @@ Runner add_synthesize_command(CLI::App& app) {
                  s.summary.seconds, s.summary.levels, s.summary.coverage,
                  o->no_lock ? "" : (", feet locked (IK misses " + fmt_cm(ik.mean_miss_m) + " mean)").c_str(),
                  o->output.c_str());
+    return kExitOk;
+  };
+}
+
+Runner add_eval_synthesis_command(CLI::App& app) {
+  struct EvalSynthesis {
+    std::string synthesis, json;
+    std::vector<std::string> exemplars;
+    synth::QualityOptions options;
+    FrameOptions frame;
+    bool canonical = false;
+  };
+  auto o = std::make_shared<EvalSynthesis>();
+  CLI::App* cmd = app.add_subcommand("eval-synthesis", "GANimator's coverage and diversity of a synthesis against its exemplars");
+  cmd->add_option("synthesis", o->synthesis, "The synthesised clip (BVH)")->required();
+  cmd->add_option("--exemplars", o->exemplars, "The clips it was made from")->required();
+  cmd->add_flag("--canonical", o->canonical, "The synthesis is Puppetry's own output (meters, Y-up): read as it is");
+  cmd->add_option("--json", o->json, "Also write the figures here (JSON)");
+  o->frame.add_to(*cmd);
+  return [o]() {
+    const motion::Motion s = o->canonical ? motion::read_bvh(o->synthesis) : load_canonical(o->synthesis, o->frame);
+    std::vector<motion::Motion> exemplars;
+    for (const std::string& e : o->exemplars) {
+      exemplars.push_back(load_canonical(e, o->frame));
+      if (exemplars.back().joint_count() != s.joint_count()) throw motion::Error(e + ": another skeleton than " + o->synthesis + "'s");
+    }
+    const synth::Quality q = synth::synthesis_quality(s, exemplars, o->options);
+    std::printf("coverage %.3f   global diversity %.3f   local diversity %.3f\n", q.coverage, q.global_diversity, q.local_diversity);
+    if (!o->json.empty()) {
+      const nlohmann::json j = {{"synthesis", o->synthesis}, {"exemplars", o->exemplars}, {"coverage", q.coverage},
+                                {"global_diversity", q.global_diversity}, {"local_diversity", q.local_diversity},
+                                {"windows", {{"coverage_frames", o->options.coverage_frames}, {"coverage_threshold", o->options.coverage_threshold},
+                                             {"local_frames", o->options.local_frames}, {"global_min_frames", o->options.global_min_frames},
+                                             {"fps", o->options.fps}}}};
+      motion::write_file_atomic(o->json, j.dump(2) + "\n");
+    }
     return kExitOk;
   };
 }

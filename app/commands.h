@@ -39,6 +39,7 @@ Runner add_validate_command(CLI::App& app);
 Runner add_view_command(CLI::App& app);    // in `puppetry` only: they link the view
 Runner add_render_command(CLI::App& app);
 Runner add_synthesize_command(CLI::App& app);
+Runner add_eval_synthesis_command(CLI::App& app);
 Runner add_retarget_command(CLI::App& app);
 Runner add_eval_retarget_command(CLI::App& app);
 // eval-retarget's summary as Markdown tables, one per direction, and as a self-contained page.

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
       {"model", add_model_command(app)},       {"validate", add_validate_command(app)},
       {"retarget", add_retarget_command(app)},        {"eval-retarget", add_eval_retarget_command(app)},
       {"view", add_view_command(app)},                {"render", add_render_command(app)},
-      {"synthesize", add_synthesize_command(app)},
+      {"synthesize", add_synthesize_command(app)},      {"eval-synthesis", add_eval_synthesis_command(app)},
   };
   add_autoencoder_forwarders(app);
   // The autoencoder commands and the neural methods live in puppetry-ae beside this binary (libtorch loads slowly).

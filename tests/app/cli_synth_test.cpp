@@ -51,6 +51,19 @@ TEST(CliSynthesize, RealMocapFailsNothingItsExemplarPasses) {
   fs::remove(out), fs::remove_all(dir_ex), fs::remove_all(dir_out);
 }
 
+TEST(CliSynthesize, EvalSynthesisMeasuresAgainstTheExemplar) {
+  const std::string out = tmp("syn_eval.bvh"), json = tmp("syn_eval.json");
+  ASSERT_EQ(run("synthesize builtin:dog-walk --seconds 12 -o " + out).status, 0);
+  Result r = run("eval-synthesis " + out + " --canonical --exemplars builtin:dog-walk --json " + json);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("coverage 1.000"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(json).find("\"local_diversity\""), std::string::npos);
+  r = run("eval-synthesis " + out + " --canonical --exemplars builtin:human-walk");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("builtin:human-walk: another skeleton"), std::string::npos) << r.err;
+  fs::remove(out), fs::remove(json);
+}
+
 TEST(CliSynthesize, BadInputIsNamed) {
   const std::string out = tmp("syn_bad.bvh");
   const std::pair<std::string, std::string> cases[] = {

@@ -13,6 +13,7 @@
 #include "motion/roles.h"
 #include "synth/feet.h"
 #include "synth/genmm.h"
+#include "synth/quality.h"
 #include "../test_data.h"
 
 namespace puppetry {
@@ -127,6 +128,29 @@ TEST(Synthesis, SeveralExemplarsAndLockedFeet) {
     }
   }
   EXPECT_LT(slide / std::max(1, down) / s.motion.frame_time_s, 0.1) << "mean speed of planted feet, m/s";
+}
+
+// GANimator's measures: an exemplar against itself is covered and copies itself; a pose it never
+// holds (every joint bent a radian) covers nothing; a synthesis covers it all and is more diverse
+// than a copy, less than the rest pose (which the threshold, GANimator's 2.0, still counts as covering
+// this low-amplitude walk).
+TEST(SynthesisQuality, TellsCopiesCoverageAndNovelty) {
+  const motion::Motion walk = gait("dog", "walk", 6);
+  const synth::Quality self = synth::synthesis_quality(walk, {walk});
+  EXPECT_DOUBLE_EQ(self.coverage, 1.0);
+  EXPECT_NEAR(self.global_diversity, 0, 1e-6);  // distances through |a|² + |b|² − 2a·b: rounding
+  EXPECT_NEAR(self.local_diversity, 0, 1e-6);
+  const synth::Quality rest = synth::synthesis_quality(motion::rest_motion(walk.skeleton, 90, walk.frame_time_s), {walk});
+  motion::Motion bent = motion::rest_motion(walk.skeleton, 90, walk.frame_time_s);
+  for (motion::Quat& q : bent.rotations) q = motion::from_angle_axis(1.0, {1, 0, 0});
+  EXPECT_LT(synth::synthesis_quality(bent, {walk}).coverage, 0.05);
+  synth::SynthesisOptions o;
+  o.seconds = 12;
+  const synth::Quality made = synth::synthesis_quality(synth::synthesize({walk}, o).motion, {walk});
+  EXPECT_GT(made.coverage, 0.9);
+  EXPECT_GT(made.local_diversity, 0.0);
+  EXPECT_LT(made.local_diversity, rest.local_diversity) << "novel, not unrelated";
+  EXPECT_GE(made.global_diversity, made.local_diversity * 0.5);
 }
 
 TEST(Synthesis, RefusesWhatItCannotUse) {
