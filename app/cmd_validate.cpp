@@ -117,7 +117,7 @@ validate::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string
   }
   fs::create_directories(out_dir);
   if (a.search) {  // for `view --report`: the search's rollout replayed exactly
-    motion::write_file_atomic((fs::path(out_dir) / "search_offsets.bin").string(), validate::search_offsets_file(*a.search, a.frames));
+    motion::write_file_atomic((fs::path(out_dir) / "search_offsets.bin").string(), validate::search_offsets_file(*a.search));
   }
   if (!o.no_sheet) {
     add_sheet(info, target, std::move(source), !o.no_sim);

@@ -109,8 +109,15 @@ std::unique_ptr<view::Show> make_show(const ShowRequest& r, const std::string& i
     canonical = true;
   }
   motion::NormaliseReport frame;
+  // The retargeted temp file goes whether or not it loads.
+  struct Remove {
+    std::string path;
+    ~Remove() {
+      std::error_code ignored;
+      if (!path.empty()) fs::remove(path, ignored);
+    }
+  } temp{r.method.empty() ? "" : target_input};
   validate::Subject target = load_subject(target_input, r.creature, r.frame, canonical, false, frame);
-  if (!r.method.empty()) fs::remove(target_input);
   std::unique_ptr<validate::Subject> source;
   if (!source_input.empty()) {
     motion::NormaliseReport source_frame;

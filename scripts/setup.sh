@@ -13,6 +13,7 @@ packages=(
   libmujoco-dev libmujoco-samples libqhull-dev libceres-dev libglfw3-dev libimgui-dev
   libtorch-dev libopenblas0-pthread
   xvfb chromium fonts-dejavu-core
+  libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # view/: EGL and GL headers, Mesa's software driver (recommends only, else)
 )
 missing=()
 for p in "${packages[@]}"; do

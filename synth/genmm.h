@@ -44,8 +44,8 @@ struct SynthesisSummary {
 struct Synthesis {
   motion::Motion motion;        // on the first exemplar's skeleton, at the exemplars' frame rate
   SynthesisSummary summary;
-  // [frame]: which exemplar frame each output frame last copied most from (exemplar index, frame);
-  // what coverage and diversity are measured on.
+  // [frame]: the exemplar frame (exemplar index, frame) the finest level's patch starting at this
+  // frame (past the last patch: the last one) matched, at this frame's place in it.
   std::vector<std::pair<int, int>> source_frame;
   // The exemplars' foot contacts carried along as channels, as GenMM does, so that the output's
   // stances are the exemplars' and not guessed from its (blurred) feet: the feet (joints) and

@@ -321,7 +321,8 @@ namespace {
 constexpr char kOffsetsMagic[] = "PUPPETRY-OFFSETS 1\n";
 }
 
-std::string search_offsets_file(const SearchOutcome& search, int frames) {
+std::string search_offsets_file(const SearchOutcome& search) {
+  const size_t frames = search.nu > 0 ? search.target_offset_rad.size() / search.nu : 0;
   std::string out = kOffsetsMagic + std::to_string(frames) + " " + std::to_string(search.nu) + "\n";
   static_assert(sizeof(double) == 8, "IEEE doubles");
   out.append(reinterpret_cast<const char*>(search.target_offset_rad.data()), search.target_offset_rad.size() * sizeof(double));

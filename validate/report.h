@@ -37,7 +37,7 @@ std::string index_html(const std::string& title, const std::vector<IndexRow>& ro
 // The search's servo-target offsets, so that a viewer can replay its rollout exactly:
 // search_offsets.bin beside the report ("PUPPETRY-OFFSETS 1\n", frames and actuators on a line,
 // then the doubles, little-endian).
-std::string search_offsets_file(const SearchOutcome& search, int frames);
+std::string search_offsets_file(const SearchOutcome& search);
 // Throws motion::Error naming the file when it is not such a file, is cut short, or holds NaN.
 SearchOutcome read_search_offsets(const std::string& path, int* frames);
 

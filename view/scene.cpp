@@ -94,16 +94,13 @@ mjvGeom* SceneBuilder::new_geom() {
   return g;
 }
 
-void SceneBuilder::add_figure(const Figure& fig, int frame, const float rgba[4], double offset_y_m, bool show_limits) {
+void SceneBuilder::add_figure(const Figure& fig, mjData* d, const float rgba[4], double offset_y_m, const std::vector<char>& past) {
   const mjModel* m = fig.creature.model.get();
-  mjData* d = &fig == stage_.target.get() ? target_pose_.get() : source_pose_.get();
-  pose(fig, frame, d);
   const int first = scene_.ngeom;
   mjvOption plain = option_;
   plain.flags[mjVIS_CONTACTFORCE] = 0;
   plain.flags[mjVIS_COM] = 0;
   mjv_addGeoms(m, d, &plain, nullptr, mjCAT_DYNAMIC, &scene_);
-  const std::vector<char> past = show_limits ? bodies_past_limits(m, d) : std::vector<char>(m->nbody, 0);
   for (int i = first; i < scene_.ngeom; ++i) {
     mjvGeom& g = scene_.geoms[i];
     g.pos[1] += static_cast<float>(offset_y_m);
@@ -126,17 +123,19 @@ void SceneBuilder::build(const Moment& moment, const Overlays& overlays) {
   pose(t, moment.frame, target_pose_.get());
   mjData* body = simulated ? moment.simulated : target_pose_.get();
   mjv_updateScene(m, body, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
-  if (overlays.limits) {  // the clip's pose decides: the simulated joints stop at their ranges
-    const std::vector<char> past = bodies_past_limits(m, target_pose_.get());
-    for (int i = 0; i < scene_.ngeom; ++i) {
-      mjvGeom& g = scene_.geoms[i];
-      if (g.objtype == mjOBJ_GEOM && g.category == mjCAT_DYNAMIC && past[m->geom_bodyid[g.objid]]) set_rgba(g, kLimitRgba);
-    }
+  // The clip's pose decides what is past a limit: the simulated joints stop at their ranges.
+  const std::vector<char> past = overlays.limits ? bodies_past_limits(m, target_pose_.get()) : std::vector<char>(m->nbody, 0);
+  for (int i = 0; i < scene_.ngeom; ++i) {
+    mjvGeom& g = scene_.geoms[i];
+    if (g.objtype == mjOBJ_GEOM && g.category == mjCAT_DYNAMIC && past[m->geom_bodyid[g.objid]]) set_rgba(g, kLimitRgba);
   }
-  if (simulated && overlays.ghost) add_figure(t, moment.frame, kGhostRgba, 0, overlays.limits);
+  if (simulated && overlays.ghost) add_figure(t, target_pose_.get(), kGhostRgba, 0, past);
   if (stage_.source && overlays.source) {
     const Figure& s = *stage_.source;
-    add_figure(s, s.frame_at(moment.frame * t.frame_time_s()), kSourceRgba, stage_.source_offset_m, overlays.limits);
+    const mjModel* sm = s.creature.model.get();
+    pose(s, s.frame_at(moment.frame * t.frame_time_s()), source_pose_.get());
+    add_figure(s, source_pose_.get(), kSourceRgba, stage_.source_offset_m,
+               overlays.limits ? bodies_past_limits(sm, source_pose_.get()) : std::vector<char>(sm->nbody, 0));
   }
   add_overlays(moment, overlays);
 }

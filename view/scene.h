@@ -55,7 +55,8 @@ class SceneBuilder {
   const Stage& stage() const { return stage_; }
 
  private:
-  void add_figure(const Figure& fig, int frame, const float rgba[4], double offset_y_m, bool show_limits);
+  // `d` holds `fig`'s pose; `past` marks its bodies past a joint limit (drawn red).
+  void add_figure(const Figure& fig, mjData* d, const float rgba[4], double offset_y_m, const std::vector<char>& past);
   void add_overlays(const Moment& moment, const Overlays& overlays);
   mjvGeom* new_geom();
 

@@ -109,9 +109,14 @@ TEST_F(CliAutoencoder, RefusesForeignClipsBadModelsAndImpossibleOptions) {
 
 TEST_F(CliAutoencoder, CtrlCSavesAndResumeFinishes) {
   const std::string model = tmp("ae_int.pmodel");
-  const std::string args = "train-ae --data " + dir_ + " --out " + model + " --epochs 50" + tiny();
-  // `run` puts the binary first: let it print its version, then run the real one under timeout.
-  auto r = run("--version >/dev/null; timeout --preserve-status -s INT 3 " + std::string(PUPPETRY_BIN) + " " + args);
+  const std::string args = "train-ae --data " + dir_ + " --out " + model + " --epochs 100" + tiny();
+  // `run` puts the binary first: let it print its version, then run the real one in the background
+  // and interrupt it half a second into training (its first line is printed as training starts),
+  // not at a fixed time from launch, which a fast machine outruns.
+  const std::string log = tmp("ae_int_" + std::to_string(::getpid()) + ".log");
+  auto r = run("--version >/dev/null; { " + std::string(PUPPETRY_BIN) + " " + args + " 2>" + log + " & pid=$!; " +
+               "until grep -q '^train-ae:' " + log + " || ! kill -0 $pid 2>/dev/null; do sleep 0.05; done; sleep 0.5; " +
+               "kill -INT $pid; wait $pid; s=$?; cat " + log + " >&2; rm -f " + log + "; (exit $s); }");
   EXPECT_EQ(r.status, 130) << r.err;
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
   ASSERT_TRUE(fs::exists(model + ".ckpt"));

@@ -66,7 +66,7 @@ TEST(ViewRollout, ReplaysTheReportsSearch) {
   ASSERT_GT(a.search->frames, a.search->plain_frames);
   const std::string path = (std::filesystem::temp_directory_path() / "puppetry_view_search.bin").string();
   {
-    std::ofstream(path, std::ios::binary) << validate::search_offsets_file(*a.search, a.frames);
+    std::ofstream(path, std::ios::binary) << validate::search_offsets_file(*a.search);
   }
   int frames = 0;
   validate::SearchOutcome read = validate::read_search_offsets(path, &frames);
@@ -79,7 +79,7 @@ TEST(ViewRollout, ReplaysTheReportsSearch) {
   EXPECT_EQ(plain.fall_frame(), a.search->plain_frames);
   EXPECT_EQ(searched.fall_frame() < 0 ? frames : searched.fall_frame(), a.search->frames);
   // A file cut short, or of another clip, is refused by name.
-  const std::string whole = validate::search_offsets_file(*a.search, a.frames);
+  const std::string whole = validate::search_offsets_file(*a.search);
   {
     std::ofstream(path, std::ios::binary) << whole.substr(0, whole.size() - 100);
   }
