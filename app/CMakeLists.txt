@@ -13,7 +13,7 @@ target_link_libraries(puppetry PRIVATE puppetry_app_common puppetry::validate pu
 # The autoencoder commands: their own binary, since libtorch takes about a second to load.
 if(TARGET puppetry_retarget)
   add_executable(puppetry-ae main_ae.cpp cmd_autoencoder.cpp cmd_transfer.cpp)
-  target_link_libraries(puppetry-ae PRIVATE puppetry_app_common puppetry::retarget)
+  target_link_libraries(puppetry-ae PRIVATE puppetry_app_common puppetry::retarget puppetry::synth)
   add_dependencies(puppetry puppetry-ae)
   install(TARGETS puppetry-ae RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

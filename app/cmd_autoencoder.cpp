@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -21,6 +22,8 @@
 #include "retarget/cpu.h"
 #include "retarget/evaluate.h"
 #include "retarget/training.h"
+#include "synth/feet.h"
+#include "synth/genmm.h"
 #include "transfer/analysis.h"
 
 namespace puppetry::app {
@@ -194,6 +197,7 @@ struct TrainCommand {
   retarget::TrainOptions train;
   int window = 64, kernel = retarget::NetworkConfig{}.kernel, downsample = retarget::NetworkConfig{}.downsample_levels, threads = 0;
   double fps = 30;
+  double synthesize_s = 0;  // of synthesised motion per training file; 0: none
   bool resume = false, no_mirror = false;
 };
 
@@ -216,6 +220,33 @@ std::vector<retarget::TrainClip> load_clips(const retarget::AeModel& model, cons
   for (const std::string& f : files)
     clips.push_back({fs::path(f).filename().string(), retarget::prepare_clip(model, load_canonical(f, frame), f)});
   return clips;
+}
+
+// `seconds` of new motion from each training file alone (GenMM-style, feet locked as `synthesize`
+// does), each with its own seed: augmentation that never sees a validation or test file.
+std::vector<retarget::TrainClip> synthesised_clips(const retarget::AeModel& model, const std::vector<std::string>& files,
+                                                   const std::vector<retarget::TrainClip>& clips, const TrainCommand& o) {
+  std::vector<std::string> names;
+  for (const retarget::TrainClip& c : clips) names.push_back(c.name);
+  const std::vector<std::string> training = retarget::training_files(names, o.train);
+  std::vector<retarget::TrainClip> out;
+  const auto began = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (std::find(training.begin(), training.end(), names[i]) == training.end()) continue;
+    const motion::Motion exemplar = load_canonical(files[i], o.frame);
+    synth::SynthesisOptions options;
+    options.seconds = o.synthesize_s;
+    options.seed = o.train.seed * 1000003ULL + i;
+    options.threads = o.threads;
+    std::string why;
+    if (!options.Validate(&why)) throw motion::Error("--synthesize " + std::to_string(o.synthesize_s) + ": " + why);
+    synth::Synthesis s = synth::synthesize({exemplar}, options);
+    synth::lock_feet(s.motion, exemplar, s.contact, o.threads > 0 ? o.threads : 2);
+    out.push_back({names[i] + " (synthesised)", retarget::prepare_clip(model, s.motion, files[i] + " (synthesised)"), true});
+  }
+  std::fprintf(stderr, "train-ae: synthesised %g s from each of the %zu training files in %.1f s\n", o.synthesize_s, out.size(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
+  return out;
 }
 
 // Each dummy joint hangs from the root and points backward at a tenth of the leg's length, where a
@@ -262,7 +293,11 @@ int run_train(TrainCommand& o) {
   if (!o.channels.empty()) spec.network.channels = parse_channels(o.channels);
   torch::manual_seed(o.train.seed);
   retarget::AeModel model = retarget::make_model(spec);
-  const std::vector<retarget::TrainClip> clips = load_clips(model, files, o.frame);
+  std::vector<retarget::TrainClip> clips = load_clips(model, files, o.frame);
+  if (o.synthesize_s > 0) {
+    std::vector<retarget::TrainClip> more = synthesised_clips(model, files, clips, o);
+    clips.insert(clips.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+  }
   o.train.mirror = !o.no_mirror;
   o.train.checkpoint_path = o.out + ".ckpt";
   o.train.stop = &g_stop;
@@ -370,6 +405,10 @@ Runner add_train_ae_command(CLI::App& app) {
   cmd->add_option("--input-noise", o->train.input_noise, "Denoising: Gaussian noise (in deviations) on the encoder's input while training")->capture_default_str();
   cmd->add_option("--pose-jitter", o->train.pose_jitter_deg, "Pose augmentation: each training window's joints turned by N(0, this) degrees")->capture_default_str();
   cmd->add_option("--speeds", o->train.speeds, "Time-warp augmentation: speed factors each training clip is also played at")->delimiter(',')->capture_default_str();
+  cmd->add_option("--synthesize", o->synthesize_s,
+                  "Augmentation: this many seconds of new motion synthesised from each training file alone (as `puppetry "
+                  "synthesize`), never from the validation or test files; 0: none")
+      ->check(CLI::Range(0.0, 600.0))->capture_default_str();
   cmd->add_flag("--no-mirror", o->no_mirror, "Do not augment by mirroring left and right");
   o->frame.add_to(*cmd);
   return [o]() { return run_train(*o); };

@@ -33,6 +33,7 @@ using Json = nlohmann::json;
 struct EvalCommand {
   std::string data, output, models, contacts = "source", root = "source";
   std::vector<std::string> methods = {"kinematic", "gait"};
+  std::vector<std::string> examples;
   bool sim = false;
   int threads = 2;
 };
@@ -85,6 +86,8 @@ Runner add_eval_retarget_command(CLI::App& app) {
       ->check(CLI::IsMember({"source", "network"}))->capture_default_str();
   cmd->add_option("--contacts", o->contacts, "Neural methods: feet locked on the source's stances or their own")
       ->check(CLI::IsMember({"source", "own"}))->capture_default_str();
+  cmd->add_option("--examples", o->examples, "examples method: each target's example clips, SPECIES=PATH (BVH files or folders); "
+                                             "default: its built-in gaits")->delimiter(',');
   cmd->add_option("--models", o->models, "Neural methods: the models folder (default $PUPPETRY_MODELS, else ./models)");
   cmd->add_flag("--sim", o->sim, "Run the tracking rollouts in each validation (survival; minutes)");
   cmd->add_option("--threads", o->threads, "Jobs in parallel")->capture_default_str();
@@ -175,6 +178,7 @@ Runner add_eval_retarget_command(CLI::App& app) {
           ro.models = models_dir(o->models);
           ro.contacts = o->contacts;
           ro.neural_root = o->root;
+          ro.examples = o->examples;
           const auto t0 = std::chrono::steady_clock::now();
           const transfer::RetargetResult r = transfer::retarget(source.motion, source.body, target, c, ro);
           const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

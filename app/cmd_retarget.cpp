@@ -48,7 +48,8 @@ Runner add_retarget_command(CLI::App& app) {
   cmd->add_option("input", o->input, "Source clip: BVH (any rig) or " + builtin_help())->required();
   cmd->add_option("--to", o->target, "Target: human, dog, hexapod, a body plan (.toml) or a BVH file of the species")->required();
   cmd->add_option("--method", o->options.method, "kinematic (chains, foot goals, locking, IK), gait (measured gait "
-                                                 "transfer through the target's gait generator), or a neural method: lst (latent "
+                                                 "transfer through the target's gait generator), examples (the kinematic result "
+                                                 "re-made from the target's example clips), or a neural method: lst (latent "
                                                  "space transfer), fnn (the thesis's network) or an LST ablation")->capture_default_str();
   cmd->add_option("--root", o->options.neural_root, "Neural methods: the root travels as the source's, scaled (source), or as decoded (network)")
       ->check(CLI::IsMember({"source", "network"}))->capture_default_str();
@@ -56,6 +57,8 @@ Runner add_retarget_command(CLI::App& app) {
                                                      "network's own (own)")->capture_default_str();
   cmd->add_flag("--stream", o->stream, "Neural methods: read the source as a BVH stream (INPUT '-' for stdin), write target "
                                        "frames as they come (-o - for stdout); the source on its species' built-in skeleton");
+  cmd->add_option("--examples", o->options.examples, "examples: the target species' example clips (BVH files or folders, on the "
+                                                     "target's topology; SPECIES=PATH for one target); default: its built-in gaits");
   cmd->add_option("--models", o->options.models, "Neural methods: the models folder (default $PUPPETRY_MODELS, else ./models)");
   cmd->add_option("--map", o->map, "TOML with a [pairs] table SOURCE_JOINT = \"TARGET_JOINT\" overriding the pairing");
   cmd->add_option("--roles", o->roles, "Roles file (TOML) for the source");

@@ -280,7 +280,7 @@ void register_neural_methods() {
   };
   for (const std::string& name : transfer::neural_method_names()) {
     transfer::register_method(name, [name, models_for](const motion::Motion& source, const transfer::Body& sb, const transfer::Body& tb,
-                                                       const transfer::RetargetOptions& o) {
+                                                       const transfer::Correspondence&, const transfer::RetargetOptions& o) {
       const std::string from = species_of(sb), to = species_of(tb);
       if (tb.name != to) throw motion::Error(tb.name + ": the neural methods retarget onto the built-in creatures (human, dog, hexapod)");
       if (from == kHub || to == kHub) return retarget::retarget_neural(source, sb, *models_for(o.models, name, from, to), o);

@@ -1,9 +1,11 @@
 // puppetry: drive any creature with any other creature's motion, and check it could really happen.
 #include "commands.h"
+#include "synth/examples.h"
 
 int main(int argc, char** argv) {
   using namespace puppetry::app;
   g_validate_runner = validate_in_process;
+  puppetry::synth::register_examples_method();
   CLI::App app{"Puppetry: retarget motion between any skeletons and validate it physically."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "puppetry 0.1.0");

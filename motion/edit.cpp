@@ -1,5 +1,7 @@
 #include "motion/edit.h"
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -344,6 +346,71 @@ Motion rest_from_frame(const Motion& m, int frame) {
       const Quat local = mul(m.rotation(f, j), conjugate(rest_world[j]));
       out.rotation(f, j) = normalize(p < 0 ? local : mul(rest_world[p], local));
     }
+  }
+  return out;
+}
+
+namespace {
+
+// The rotation that best turns the directions of `from` onto those of `to` (Kabsch, weighted by
+// length); one pair: the shortest arc; none: identity.
+Quat best_turn(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
+  if (from.empty()) return quat_identity();
+  if (from.size() == 1) return from_to(from[0], to[0]);
+  Mat3 h = Mat3::Zero();
+  for (size_t i = 0; i < from.size(); ++i) {
+    const double a = from[i].norm(), b = to[i].norm();
+    if (a > 1e-9 && b > 1e-9) h += std::sqrt(a * b) * (from[i] / a) * (to[i] / b).transpose();
+  }
+  const Eigen::JacobiSVD<Mat3> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 d = Mat3::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  return from_matrix(svd.matrixV() * d * svd.matrixU().transpose());
+}
+
+double total_bone_length(const Skeleton& s) {
+  double sum = 0;
+  for (size_t j = 1; j < s.joints.size(); ++j) sum += s.joints[j].offset.norm();
+  return sum;
+}
+
+}  // namespace
+
+Motion pose_onto(const Motion& m, const Skeleton& rig) {
+  const int J = m.joint_count();
+  if (rig.joint_count() != J) {
+    throw Error("pose onto another rig: it has " + std::to_string(rig.joint_count()) + " joints, the clip " + std::to_string(J));
+  }
+  for (int j = 0; j < J; ++j) {
+    if (rig.joints[j].name != m.skeleton.joints[j].name || rig.joints[j].parent != m.skeleton.joints[j].parent) {
+      throw Error("pose onto another rig: joint " + std::to_string(j) + " is " + rig.joints[j].name + " there and " +
+                  m.skeleton.joints[j].name + " in the clip (the topologies differ)");
+    }
+  }
+  // correction[j]: turns the rig's rest directions of j's child bones onto the clip's, starting
+  // from the parent's, so that a rig resting turned (facing +X, say) turns whole, not at each joint.
+  std::vector<Quat> correction(J);
+  for (int j = 0; j < J; ++j) {
+    const int p = m.skeleton.joints[j].parent;
+    const Quat inherited = p < 0 ? quat_identity() : correction[p];
+    std::vector<Vec3> from, to;
+    for (int c = j + 1; c < J; ++c) {
+      if (m.skeleton.joints[c].parent != j) continue;
+      from.push_back(rotate(inherited, rig.joints[c].offset));
+      to.push_back(m.skeleton.joints[c].offset);
+    }
+    correction[j] = normalize(mul(best_turn(from, to), inherited));
+  }
+  const double clip_length = total_bone_length(m.skeleton);
+  const double scale = clip_length > 1e-9 ? total_bone_length(rig) / clip_length : 1.0;
+  Motion out = rest_motion(rig, m.frame_count(), m.frame_time_s);
+  for (int f = 0; f < m.frame_count(); ++f) {
+    for (int j = 0; j < J; ++j) {
+      const int p = m.skeleton.joints[j].parent;
+      const Quat local = mul(m.rotation(f, j), correction[j]);
+      out.rotation(f, j) = normalize(p < 0 ? local : mul(conjugate(correction[p]), local));
+    }
+    out.translation(f, 0) = m.translation(f, 0) * scale;
   }
   return out;
 }

@@ -54,6 +54,12 @@ Motion change_basis(const Motion& motion, const Mat3& rotation);
 // pose: offsets turn into that frame's directions, rotations become relative to it. For rigs
 // whose zero pose is not a pose at all (bones exported along their local +Y).
 Motion rest_from_frame(const Motion& motion, int frame);
+// The same animation on another rig of the same topology (the same joint names and parents, in
+// order): each joint's world rotation is the clip's times a fixed rest correction that turns the
+// rig's bone directions onto the clip's, so bones point where the clip's point and twists carry
+// over; the root's path is scaled by the ratio of the rigs' total bone lengths. Throws Error
+// naming the first joint that differs.
+Motion pose_onto(const Motion& motion, const Skeleton& rig);
 // Sets the root offset so the rest pose stands at the origin with its lowest point on y = 0.
 void stand_at_origin(Skeleton& skeleton);
 

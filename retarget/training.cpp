@@ -131,14 +131,30 @@ class Trainer {
       for (int c = 0; c < kDualQuatChannels; ++c) root_channels.push_back(static_cast<int64_t>(node) * kDualQuatChannels + c);
     root_channels_ = torch::tensor(root_channels, torch::kLong);
     parents_ = model.plan.levels[0].parents;
-    for (const TrainClip& c : clips) height_m_ += body_height_m(c.motion) / clips.size();
+    int files = 0;
+    for (const TrainClip& c : clips)
+      if (!c.synthesised) height_m_ += body_height_m(c.motion), ++files;
+    if (files == 0) throw motion::Error("train-ae: no clip of a file among the clips, only synthesised ones");
+    height_m_ /= files;
   }
 
   TrainSummary run(bool resume, const std::function<void(const TrainProgress&)>& progress) {
     TrainSummary summary;
+    // The split is of the files; what was synthesised from the training files joins training.
     std::vector<std::string> names;
-    for (const TrainClip& c : clips_) names.push_back(c.name);
-    const Split split = split_files(names, o_);
+    std::vector<int> file_clip, synthesised;
+    for (size_t i = 0; i < clips_.size(); ++i) {
+      if (clips_[i].synthesised) {
+        synthesised.push_back(static_cast<int>(i));
+        continue;
+      }
+      names.push_back(clips_[i].name);
+      file_clip.push_back(static_cast<int>(i));
+    }
+    Split split = split_files(names, o_);
+    for (std::vector<int>* set : {&split.train, &split.validation, &split.test})
+      for (int& i : *set) i = file_clip[i];
+    split.train.insert(split.train.end(), synthesised.begin(), synthesised.end());
     if (resume) restore(split); else start(split);
     summary.resumed = resume;
     std::vector<Window> train = windows_of(train_, window_, o_.stride_frames);
@@ -163,7 +179,7 @@ class Trainer {
         adam_.zero_grad();
         const torch::Tensor loss = loss_of(x, offsets, &rng);
         loss.backward();
-        const double lr = learning_rate(batches);
+        const double lr = learning_rate(batches, elapsed());
         adam_.step(lr, o_.weight_decay);
         epoch_loss_ += loss.item<double>();
         ++epoch_batches_;
@@ -176,7 +192,7 @@ class Trainer {
         }
       }
       if (batch_ < batches) break;  // stopped or out of time mid-epoch
-      EpochLog log{epoch_ + 1, adam_.steps(), epoch_loss_ / std::max(1, epoch_batches_), 0, elapsed(), learning_rate(batches)};
+      EpochLog log{epoch_ + 1, adam_.steps(), epoch_loss_ / std::max(1, epoch_batches_), 0, elapsed(), learning_rate(batches, elapsed())};
       log.validation_loss = validation_loss(validation);
       log.validation_mpjpe_percent = validation_mpjpe_percent();
       last_validation_ = log.validation_loss;
@@ -204,12 +220,13 @@ class Trainer {
     return out_of_time(elapsed_s) || (planned_epochs_ > 0 && epoch_ >= planned_epochs_);
   }
 
-  // Cosine from the learning rate to its final fraction over the planned epochs (constant while
-  // a run by minutes has not yet timed its first epoch).
-  double learning_rate(int batches) const {
-    if (planned_epochs_ <= 0) return o_.learning_rate;
-    return cosine_rate(o_.learning_rate, o_.final_learning_rate_fraction,
-                       (epoch_ + static_cast<double>(batch_) / batches) / planned_epochs_);
+  // Cosine decay over the run: by epochs, or by time when training by minutes (the plan of epochs
+  // is re-estimated from each epoch's time, and a machine that frees up would raise the rate again).
+  double learning_rate(int batches, double elapsed_s) const {
+    double done = 0;
+    if (o_.epochs > 0) done = (epoch_ + static_cast<double>(batch_) / batches) / o_.epochs;
+    if (o_.minutes > 0) done = std::max(done, elapsed_s / (o_.minutes * 60));
+    return cosine_rate(o_.learning_rate, o_.final_learning_rate_fraction, std::min(1.0, done));
   }
 
   // A run by minutes plans its epochs after each one from the time it took (the first is slow).
@@ -489,6 +506,12 @@ TrainSummary train_autoencoder(AeModel& model, const std::vector<TrainClip>& cli
                                bool resume, const std::function<void(const TrainProgress&)>& progress) {
   Trainer trainer(model, clips, options);
   return trainer.run(resume, progress);
+}
+
+std::vector<std::string> training_files(const std::vector<std::string>& names, const TrainOptions& options) {
+  std::vector<std::string> out;
+  for (int i : split_files(names, options).train) out.push_back(names[i]);
+  return out;
 }
 
 ModelSpec spec_for(const motion::Motion& reference, const std::string& species) {

@@ -16,6 +16,9 @@ namespace puppetry::retarget {
 struct TrainClip {
   std::string name;       // shown in the record and errors (the file's name)
   motion::Motion motion;  // prepared (prepare_clip)
+  // Made from training files (train-ae --synthesize): always trained on, never drawn for
+  // validation or test, and not counted in the body height the errors are scaled by.
+  bool synthesised = false;
 };
 
 struct TrainOptions {
@@ -68,6 +71,10 @@ struct TrainSummary {
   ClipErrors test;   // over the test files, with the best epoch's weights
   std::vector<std::pair<std::string, ClipErrors>> test_files;
 };
+
+// The names among `names` (the clips' files, in order) that `options` leaves for training: the
+// split train_autoencoder makes, so that augmentation can be made from the training files alone.
+std::vector<std::string> training_files(const std::vector<std::string>& names, const TrainOptions& options);
 
 // Trains `model` (as made by make_model) on `clips`, or resumes from `options.checkpoint_path`
 // when `resume` is set (same clips and options). On return the model holds the best epoch's

@@ -12,14 +12,27 @@ namespace puppetry::synth {
 motion::IkSummary lock_feet(motion::Motion& m, const motion::Motion& exemplar, const std::vector<uint8_t>& contact, int threads) {
   const motion::Roles roles = motion::detect_roles(exemplar);
   if (roles.feet().empty()) return {};
-  const transfer::Body body = transfer::body_of_clip(exemplar, roles, "exemplar");
+  return lock_feet(m, transfer::body_of_clip(exemplar, roles, "exemplar"), roles.feet(), contact, threads);
+}
+
+motion::IkSummary lock_feet(motion::Motion& m, const transfer::Body& body, const std::vector<int>& contact_feet,
+                            const std::vector<uint8_t>& contact, int threads, bool veto) {
+  const std::vector<int> feet = body.roles.feet();
+  if (feet.empty()) return {};
   const int release = std::max(1, static_cast<int>(std::lround(0.12 * m.fps())));
   transfer::FootGoals goals = transfer::own_contact_goals(m, body);
   // Down where both say so: the carried contacts keep the exemplars' timing, the output's own
   // labels veto a stance its feet do not make (held there, a foot's goal drifted a metre from a
   // short exemplar's root path).
-  if (contact.size() == goals.contact.size())
-    for (size_t i = 0; i < contact.size(); ++i) goals.contact[i] = goals.contact[i] && contact[i];
+  const size_t F = static_cast<size_t>(m.frame_count());
+  if (contact.size() == contact_feet.size() * F && goals.contact.size() == feet.size() * F) {
+    for (size_t k = 0; k < feet.size(); ++k) {
+      const auto row = std::find(contact_feet.begin(), contact_feet.end(), feet[k]);
+      if (row == contact_feet.end()) continue;
+      const size_t r = static_cast<size_t>(row - contact_feet.begin());
+      for (size_t f = 0; f < F; ++f) goals.contact[k * F + f] = (goals.contact[k * F + f] || !veto) && contact[r * F + f];
+    }
+  }
   transfer::lock_stances(goals, release);
   transfer::ReachOptions reach;
   reach.threads = threads;

@@ -6,6 +6,7 @@
 
 #include "motion/ik.h"
 #include "motion/motion.h"
+#include "transfer/body.h"
 
 namespace puppetry::synth {
 
@@ -14,5 +15,11 @@ namespace puppetry::synth {
 // from `motion` itself). A body without feet (a snake) is left as it is (an empty summary).
 motion::IkSummary lock_feet(motion::Motion& motion, const motion::Motion& exemplar, const std::vector<uint8_t>& contact = {},
                             int threads = 1);
+// The same on a known body (its soles and joint ranges); `contact_feet` are the joints `contact`'s
+// rows are of (Synthesis::feet): a body's foot not among them goes by its own labels alone. With
+// `veto` off the given contacts alone decide (a clip put on another rig, whose stance feet slide
+// until locked, so that its own labels miss its stances).
+motion::IkSummary lock_feet(motion::Motion& motion, const transfer::Body& body, const std::vector<int>& contact_feet,
+                            const std::vector<uint8_t>& contact, int threads = 1, bool veto = true);
 
 }  // namespace puppetry::synth

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -37,21 +38,42 @@ using Features = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::Row
 // rotation in 6D (the root's is its world rotation), as GenMM represents motion.
 constexpr int kRootChannels = 3;
 
-Features features_of(const motion::Motion& m) {
+// The root's heading: its world rotation's twist about the up axis, unwrapped over the clip.
+std::vector<double> heading_yaw_rad(const motion::Motion& m) {
+  std::vector<double> yaw(m.frame_count());
+  for (int f = 0; f < m.frame_count(); ++f) {
+    const motion::Quat& q = m.rotation(f, 0);
+    yaw[f] = 2 * std::atan2(q.y, q.w);
+    if (f > 0) yaw[f] -= 2 * motion::kPi * std::round((yaw[f] - yaw[f - 1]) / (2 * motion::kPi));
+  }
+  return yaw;
+}
+
+motion::Quat yaw_turn(double yaw_rad) { return {std::cos(yaw_rad / 2), 0, std::sin(yaw_rad / 2), 0}; }
+
+// With `heading_local` (guided synthesis), the root's velocity is in its heading frame, its
+// rotation is relative to its heading, and a last channel holds the heading's turn a frame: a
+// source may walk where no exemplar walks.
+Features features_of(const motion::Motion& m, bool heading_local = false) {
   const int F = m.frame_count(), J = m.joint_count();
-  Features x(F, kRootChannels + 6 * J);
+  Features x(F, kRootChannels + 6 * J + (heading_local ? 1 : 0));
+  const std::vector<double> yaw = heading_local ? heading_yaw_rad(m) : std::vector<double>(F, 0.0);
   for (int f = 0; f < F; ++f) {
     const motion::Vec3& p = m.root_position(f);
     const motion::Vec3& next = m.root_position(std::min(f + 1, F - 1));
     const motion::Vec3& prev = m.root_position(std::max(f - 1, 0));
-    const double span = std::max(1, std::min(f + 1, F - 1) - std::max(f - 1, 0));
-    x(f, 0) = static_cast<float>((next.x() - prev.x()) / span);
+    const int after = std::min(f + 1, F - 1), before = std::max(f - 1, 0);
+    const double span = std::max(1, after - before);
+    const motion::Quat unturn = yaw_turn(-yaw[f]);
+    const motion::Vec3 v = motion::rotate(unturn, (next - prev) / span);
+    x(f, 0) = static_cast<float>(v.x());
     x(f, 1) = static_cast<float>(p.y());
-    x(f, 2) = static_cast<float>((next.z() - prev.z()) / span);
+    x(f, 2) = static_cast<float>(v.z());
     for (int j = 0; j < J; ++j) {
-      const std::array<double, 6> r = motion::to_6d(m.rotation(f, j));
+      const std::array<double, 6> r = motion::to_6d(j == 0 ? motion::mul(unturn, m.rotation(f, 0)) : m.rotation(f, j));
       for (int k = 0; k < 6; ++k) x(f, kRootChannels + 6 * j + k) = static_cast<float>(r[k]);
     }
+    if (heading_local) x(f, kRootChannels + 6 * J) = static_cast<float>((yaw[after] - yaw[before]) / span);
   }
   return x;
 }
@@ -102,7 +124,8 @@ Features patches(const std::vector<Features>& clips, int p, bool wrap, std::vect
 }
 
 // For each query row, the key row of least distance normalised by that key's best distance to any
-// query (GenMM's bidirectional similarity: a key already matched closely costs more to reuse).
+// query (GenMM's bidirectional similarity: a key already matched closely costs more to reuse);
+// an infinite `alpha`: the plain nearest.
 std::vector<int> nearest_keys(const Features& q, const Features& k, float alpha, int threads) {
   const Eigen::Index N = q.rows(), M = k.rows();
   const Eigen::VectorXf qn = q.rowwise().squaredNorm(), kn = k.rowwise().squaredNorm();
@@ -117,8 +140,16 @@ std::vector<int> nearest_keys(const Features& q, const Features& k, float alpha,
     block.rowwise() += kn.transpose();
     d.middleRows(a, b - a) = block.cwiseMax(0.0f);
   });
-  const Eigen::RowVectorXf least = d.colwise().minCoeff();
   std::vector<int> nn(N);
+  if (!std::isfinite(alpha)) {  // plain nearest neighbours
+    for (Eigen::Index i = 0; i < N; ++i) {
+      Eigen::Index j = 0;
+      d.row(i).minCoeff(&j);
+      nn[i] = static_cast<int>(j);
+    }
+    return nn;
+  }
+  const Eigen::RowVectorXf least = d.colwise().minCoeff();
   const Eigen::RowVectorXf scale = (least.array() + alpha).inverse();
   for (Eigen::Index i = 0; i < N; ++i) {
     Eigen::Index j = 0;
@@ -195,6 +226,17 @@ Features vote(const Features& keys, const std::vector<int>& nn, int frames, int 
   return out;
 }
 
+// Why `a` is not `first` (the first exemplar's skeleton): "" when the joints and parents agree.
+std::string skeleton_difference(const motion::Skeleton& a, const motion::Skeleton& first) {
+  if (a.joint_count() != first.joint_count())
+    return std::to_string(a.joint_count()) + " joints, the first exemplar has " + std::to_string(first.joint_count());
+  for (int j = 0; j < first.joint_count(); ++j) {
+    if (a.joints[j].name != first.joints[j].name || a.joints[j].parent != first.joints[j].parent)
+      return "joint " + std::to_string(j) + " is " + a.joints[j].name + ", the first exemplar's is " + first.joints[j].name;
+  }
+  return "";
+}
+
 void check_exemplars(const std::vector<motion::Motion>& ex, int p) {
   if (ex.empty()) throw motion::Error("synthesize: give at least one exemplar");
   const motion::Skeleton& s = ex[0].skeleton;
@@ -204,24 +246,53 @@ void check_exemplars(const std::vector<motion::Motion>& ex, int p) {
       throw motion::Error(name + ": " + std::to_string(ex[i].frame_count()) + " frames, shorter than two patches (" +
                           std::to_string(2 * p) + ")");
     }
-    if (ex[i].joint_count() != s.joint_count()) throw motion::Error(name + ": another skeleton (" + std::to_string(ex[i].joint_count()) + " joints, the first has " + std::to_string(s.joint_count()) + ")");
-    for (int j = 0; j < s.joint_count(); ++j) {
-      if (ex[i].skeleton.joints[j].name != s.joints[j].name || ex[i].skeleton.joints[j].parent != s.joints[j].parent) {
-        throw motion::Error(name + ": another skeleton (joint " + std::to_string(j) + " is " + ex[i].skeleton.joints[j].name +
-                            ", the first exemplar's is " + s.joints[j].name + ")");
-      }
-    }
+    const std::string differs = skeleton_difference(ex[i].skeleton, s);
+    if (!differs.empty()) throw motion::Error(name + ": another skeleton (" + differs + ")");
     if (std::abs(ex[i].frame_time_s - ex[0].frame_time_s) > 1e-6) {
       throw motion::Error(name + ": another frame rate (" + std::to_string(ex[i].fps()) + " fps; resample it to " + std::to_string(ex[0].fps()) + ")");
     }
   }
 }
 
-}  // namespace
+// Each of `columns` of `x` replaced by its mean over the frames within `half` of each frame.
+void smooth_columns(Features& x, const std::vector<int>& columns, int half) {
+  const Eigen::Index F = x.rows();
+  for (int c : columns) {
+    const Eigen::VectorXf v = x.col(c);
+    Eigen::VectorXf sums(F + 1);
+    sums[0] = 0;
+    for (Eigen::Index f = 0; f < F; ++f) sums[f + 1] = sums[f] + v[f];
+    for (Eigen::Index f = 0; f < F; ++f) {
+      const Eigen::Index a = std::max<Eigen::Index>(0, f - half), b = std::min<Eigen::Index>(F, f + half + 1);
+      x(f, c) = (sums[b] - sums[a]) / static_cast<float>(b - a);
+    }
+  }
+}
 
-Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOptions& o) {
+// `guide` at `fps`, run on a moment past its end (its last pose, its root at its last velocity)
+// so that it spans its whole length at that rate (resample() stops at the last whole frame).
+motion::Motion guide_at(const motion::Motion& guide, double fps) {
+  motion::Motion padded = guide;
+  const int J = guide.joint_count(), last = guide.frame_count() - 1;
+  const motion::Vec3 step = last > 0 ? motion::Vec3(guide.root_position(last) - guide.root_position(last - 1)) : motion::Vec3::Zero();
+  for (int k = 1, extra = static_cast<int>(std::ceil(guide.fps() / fps)); k <= extra; ++k) {
+    for (int j = 0; j < J; ++j) padded.rotations.push_back(guide.rotation(last, j));
+    padded.translations.push_back(guide.translation(last, 0) + k * step);
+    for (int j = 1; j < J; ++j) padded.translations.push_back(guide.translation(last, j));
+  }
+  return motion::resample(padded, fps);
+}
+
+// The guide (guided synthesis): its channels that every match holds to, at the matching rate.
+struct Guide {
+  const motion::Motion* motion = nullptr;
+  double weight = 1;
+};
+
+Synthesis run_synthesis(const std::vector<motion::Motion>& given, const SynthesisOptions& o, const Guide& guide) {
   std::string why;
   if (!o.Validate(&why)) throw motion::Error(why);
+  const bool guided = guide.motion != nullptr;
   const int p = o.patch_frames;
   if (given.empty()) throw motion::Error("synthesize: give at least one exemplar");
   check_exemplars(given, 2);  // one skeleton, one rate; their length is checked at the matching rate
@@ -237,8 +308,14 @@ Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOp
   const motion::Motion& first = exemplars[0];
   // At the matching rate, a frame more than the length, so that the output at the exemplars' rate
   // can be cut to exactly the frames asked for.
-  const int wanted = std::max(2, static_cast<int>(std::lround(o.seconds * rate)));
-  const int frames = resampled ? std::max(2 * p, static_cast<int>(std::ceil(o.seconds / first.frame_time_s)) + 1) : std::max(2 * p, wanted);
+  const double seconds = guided ? guide.motion->duration_s() : o.seconds;
+  const motion::Motion guide_motion = guided ? guide_at(*guide.motion, first.fps()) : motion::Motion();
+  // Guided: enough frames at the exemplars' rate to span the guide (its last frame's time or just past it).
+  const int wanted = guided ? static_cast<int>(std::ceil((guide.motion->frame_count() - 1) * guide.motion->frame_time_s * rate - 1e-9)) + 1
+                            : std::max(2, static_cast<int>(std::lround(seconds * rate)));
+  const int frames = guided ? guide_motion.frame_count()
+                   : resampled ? std::max(2 * p, static_cast<int>(std::ceil(seconds / first.frame_time_s)) + 1) : std::max(2 * p, wanted);
+  if (frames < 2 * p) throw motion::Error("synthesize: the guide is " + std::to_string(frames) + " frames at the matching rate, shorter than two patches");
   const int threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
 
   // Features, the root's channels scaled to weigh like a joint's rotation.
@@ -246,22 +323,45 @@ Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOp
   int shortest = 1 << 30, total = 0;
   const motion::Roles roles = motion::detect_roles(exemplars[0]);
   const std::vector<int> feet = roles.feet();
-  for (const motion::Motion& m : exemplars) {
-    Features x = features_of(m);
+  auto with_contacts = [&](const motion::Motion& m) {
+    Features x = features_of(m, guided);
     const motion::ContactLabels labels = motion::label_contacts(m, roles);
     x.conservativeResize(Eigen::NoChange, x.cols() + static_cast<Eigen::Index>(feet.size()));
     for (size_t k = 0; k < feet.size(); ++k)
       for (int f = 0; f < m.frame_count(); ++f) x(f, x.cols() - feet.size() + k) = labels.in_contact(static_cast<int>(k), f);
-    ex.push_back(std::move(x));
+    return x;
+  };
+  for (const motion::Motion& m : exemplars) {
+    ex.push_back(with_contacts(m));
     shortest = std::min(shortest, m.frame_count()), total += m.frame_count();
   }
   const int C = static_cast<int>(ex[0].cols());
-  const int J = first.joint_count(), rotation_end = kRootChannels + 6 * J;  // then the contacts
+  const int J = first.joint_count(), rotation_end = kRootChannels + 6 * J;  // then the heading's turn (guided), the contacts
+  const int yaw_channel = guided ? rotation_end : -1, contact_begin = rotation_end + (guided ? 1 : 0);
+  // Guided: the channels held to the guide in every match: the root's path (speed, turn, height),
+  // then the feet's contacts, so that the exemplars' steps fall in step with the guide's.
+  std::vector<int> held;
+  if (guided) {
+    held = {0, 1, 2, yaw_channel};
+    for (int c = contact_begin; c < C; ++c) held.push_back(c);
+  }
+  constexpr size_t kPathChannels = 4;  // held's first: what the first match goes by
+  Features guide_x = guided ? with_contacts(guide_motion) : Features();
+  if (guided) {
+    // The path's speed and turn as a stride sees them (a mean over half a second): a walk's speed
+    // swings within each stride, and a patch matched on that swing is as likely a shuffle's.
+    const int half = std::max(1, static_cast<int>(std::lround(0.25 * first.fps())));
+    for (Features* x : {&guide_x}) smooth_columns(*x, {0, 2, yaw_channel}, half);
+    for (Features& e : ex) smooth_columns(e, {0, 2, yaw_channel}, half);
+  }
   Eigen::RowVectorXf mean = Eigen::RowVectorXf::Zero(C), scale = Eigen::RowVectorXf::Ones(C);
   {
-    Features all(total, C);
+    // Guided, the guide counts too: a turning guide among straight exemplars would otherwise have
+    // its turn measured against their near-zero spread and outweigh everything else.
+    Features all(total + guide_x.rows(), C);
     int r = 0;
     for (const Features& e : ex) all.middleRows(r, e.rows()) = e, r += static_cast<int>(e.rows());
+    if (guided) all.middleRows(r, guide_x.rows()) = guide_x;
     const Eigen::RowVectorXf m = all.colwise().mean();
     const Eigen::RowVectorXf sd = ((all.rowwise() - m).array().square().colwise().mean()).sqrt();
     const float rotation_sd = J > 0 ? sd.segment(kRootChannels, 6 * J).mean() : 1.0f;
@@ -270,7 +370,12 @@ Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOp
       mean[c] = m[c];
       scale[c] = sd[c] > 1e-6f ? rotation_sd / sd[c] : 0.0f;
     }
+    // The path's four channels weigh as much as the whole pose's 6·J (√ of their ratio), the
+    // contacts as a joint: lighter, and the blur of voted patches drifts to standing still.
+    const float path = static_cast<float>(guide.weight * std::sqrt(6.0 * J / kPathChannels));
+    for (size_t k = 0; k < held.size(); ++k) scale[held[k]] *= k < kPathChannels ? path : static_cast<float>(guide.weight);
     for (Features& e : ex) e = (e.rowwise() - mean).array().rowwise() * scale.array();
+    if (guided) guide_x = (guide_x.rowwise() - mean).array().rowwise() * scale.array();
   }
 
   // The pyramid: from the coarsest level, whose shortest exemplar is coarse_ratio of its length
@@ -281,6 +386,8 @@ Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOp
     ++levels;
   }
   std::mt19937_64 rng(o.seed);
+  // Guided, the output need not use every exemplar patch (completeness), only those that move as the guide does.
+  const float alpha = guided ? std::numeric_limits<float>::infinity() : static_cast<float>(o.alpha);
   Features syn;
   std::vector<int> nn;
   Features keys;
@@ -292,7 +399,10 @@ Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOp
     const int L = std::max(2 * p, static_cast<int>(std::lround(frames * f)));
     key_origin.clear();
     keys = patches(ex_level, p, false, &key_origin);
-    if (syn.rows() == 0) {
+    const Features guide_level = guided ? resample(guide_x, L) : Features();
+    if (guided && syn.rows() == 0) {
+      syn = guide_level;  // its joint rotations are not looked at: the first match is by the held channels
+    } else if (syn.rows() == 0) {
       // Random exemplar pieces of one to two patches, end to end: where the coarse matching starts.
       syn.resize(L, C);
       std::uniform_int_distribution<int> which(0, static_cast<int>(ex_level.size()) - 1);
@@ -310,8 +420,25 @@ Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOp
     const Basis basis = reduce ? principal_axes(keys, o.pca_dims) : Basis{};
     const Features reduced_keys = reduce ? project_patches(ex_level, p, false, basis, threads) : Features();
     for (int it = 0; it < o.iterations; ++it) {
-      nn = reduce ? nearest_keys(project_patches({syn}, p, o.loop, basis, threads), reduced_keys, static_cast<float>(o.alpha), threads)
-                  : nearest_keys(patches({syn}, p, o.loop), keys, static_cast<float>(o.alpha), threads);
+      for (int c : held) syn.col(c) = guide_level.col(c);
+      if (guided && it == 0 && level == levels - 1) {
+        // The first match by the root's path alone (Motion2Motion matches by the corresponding
+        // parts only): its speed, turn and height choose the kind of patch, not the guide's own
+        // joint rotations (a rough retarget's), nor its contacts, by which a foot out of step
+        // would cost more than standing still; they set the phase in the matches after.
+        auto held_of = [&](const Features& x) {
+          Features y(x.rows(), static_cast<Eigen::Index>(kPathChannels));
+          for (size_t k = 0; k < kPathChannels; ++k) y.col(static_cast<Eigen::Index>(k)) = x.col(held[k]);
+          return y;
+        };
+        std::vector<Features> ex_held;
+        for (const Features& e : ex_level) ex_held.push_back(held_of(e));
+        nn = nearest_keys(patches({held_of(syn)}, p, o.loop), patches(ex_held, p, false), alpha, threads);
+        syn = vote(keys, nn, L, p, C, o.loop);
+        continue;
+      }
+      nn = reduce ? nearest_keys(project_patches({syn}, p, o.loop, basis, threads), reduced_keys, alpha, threads)
+                  : nearest_keys(patches({syn}, p, o.loop), keys, alpha, threads);
       syn = vote(keys, nn, L, p, C, o.loop);
     }
   }
@@ -324,13 +451,20 @@ Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOp
   out.feet = feet;
   out.contact.assign(feet.size() * frames, 0);
   for (size_t k = 0; k < feet.size(); ++k)
-    for (int t = 0; t < frames; ++t) out.contact[k * frames + t] = channel(t, rotation_end + static_cast<int>(k)) > 0.5;
+    for (int t = 0; t < frames; ++t) out.contact[k * frames + t] = channel(t, contact_begin + static_cast<int>(k)) > 0.5;
+  // Guided, the root travels the guide's path exactly (its heading and velocity); the rest is voted.
+  const std::vector<double> guide_yaw = guided ? heading_yaw_rad(guide_motion) : std::vector<double>(frames, 0.0);
   for (int t = 0; t < frames; ++t) {
     for (int j = 0; j < J; ++j) {
       std::array<double, 6> r;
       for (int k = 0; k < 6; ++k) r[k] = syn(t, kRootChannels + 6 * j + k);
-      m.rotation(t, j) = motion::from_6d(r);
+      m.rotation(t, j) = guided && j == 0 ? motion::normalize(motion::mul(yaw_turn(guide_yaw[t]), motion::from_6d(r))) : motion::from_6d(r);
       if (j > 0) m.translation(t, j) = first.translation(0, j);  // position channels below the root: as the first frame
+    }
+    if (guided) {
+      const motion::Vec3& g = guide_motion.root_position(t);
+      m.translation(t, 0) = {g.x(), channel(t, 1), g.z()};
+      continue;
     }
     const motion::Vec3 previous = t == 0 ? first.root_position(0) : m.root_position(t - 1);
     const double vx = channel(t, 0), vz = channel(t, 2);
@@ -370,12 +504,46 @@ Synthesis synthesize(const std::vector<motion::Motion>& given, const SynthesisOp
         contact[k * m.frame_count() + t] = out.contact[k * frames + std::min<int>(static_cast<int>(t / ratio), frames - 1)];
     out.contact = std::move(contact);
   }
+  if (guided && m.frame_count() > wanted) {  // the guide's span, not its padding
+    const int F = m.frame_count();
+    m = motion::crop(m, 0, wanted);
+    out.source_frame.resize(wanted);
+    std::vector<uint8_t> contact(feet.size() * wanted);
+    for (size_t k = 0; k < feet.size(); ++k)
+      for (int t = 0; t < wanted; ++t) contact[k * wanted + t] = out.contact[k * F + t];
+    out.contact = std::move(contact);
+  }
   out.summary.frames = m.frame_count();
   out.summary.levels = levels;
   out.summary.exemplar_frames = 0;
   for (const motion::Motion& e : given) out.summary.exemplar_frames += e.frame_count();
   out.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+}  // namespace
+
+Synthesis synthesize(const std::vector<motion::Motion>& exemplars, const SynthesisOptions& options) {
+  return run_synthesis(exemplars, options, {});
+}
+
+Synthesis synthesize_guided(const std::vector<motion::Motion>& exemplars, const motion::Motion& guide, const SynthesisOptions& options,
+                            double guide_weight) {
+  if (!exemplars.empty()) {
+    const std::string differs = skeleton_difference(guide.skeleton, exemplars[0].skeleton);
+    if (!differs.empty()) throw motion::Error("synthesize: the guide is on another skeleton (" + differs + ")");
+  }
+  if (options.loop) throw motion::Error("synthesize: a guided synthesis cannot loop (it follows its guide)");
+  if (!(guide_weight > 0)) throw motion::Error("synthesize: the guide's weight must be above 0");
+  // A guide shorter than two patches (a one-stride loop) is matched with patches half its length.
+  SynthesisOptions o = options;
+  if (!exemplars.empty() && guide.frame_count() > 1) {
+    const double rate = o.fps > 0 && exemplars[0].fps() > 1.25 * o.fps ? o.fps : exemplars[0].fps();
+    const int frames = static_cast<int>(std::floor((guide.frame_count() - 1) * guide.frame_time_s * rate)) + 1;
+    const int fit = (frames / 2) % 2 == 1 ? frames / 2 : frames / 2 - 1;
+    if (fit >= 3) o.patch_frames = std::min(o.patch_frames, fit);
+  }
+  return run_synthesis(exemplars, o, {&guide, guide_weight});
 }
 
 }  // namespace puppetry::synth

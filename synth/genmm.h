@@ -59,4 +59,16 @@ struct Synthesis {
 // The same exemplars, options and seed give the same motion.
 Synthesis synthesize(const std::vector<motion::Motion>& exemplars, const SynthesisOptions& options);
 
+// Synthesis that follows a guide: `guide` (canonical, on the exemplars' skeleton, any frame rate;
+// a rough retarget, say) sets the output's length, chooses the coarsest level's patches by the
+// root's path alone (speed and turn in its heading frame, a stride's mean; height), and in every
+// match after holds that path and the feet's contacts to its own (the contacts weighted
+// `guide_weight` against a joint's rotation, the path as much again as the whole pose); the other
+// channels come from the exemplars' patches. The root then travels the guide's path exactly. The output, at the
+// exemplars' rate, spans the guide's time (to its last frame or a frame past it). In this mode features are
+// heading-relative, so a guide may head where no exemplar does. `options.seconds` is not used;
+// `options.loop` must be off; a guide shorter than two patches is matched with patches half its length.
+Synthesis synthesize_guided(const std::vector<motion::Motion>& exemplars, const motion::Motion& guide, const SynthesisOptions& options,
+                            double guide_weight = 2);
+
 }  // namespace puppetry::synth

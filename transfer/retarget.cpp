@@ -65,7 +65,7 @@ RetargetResult retarget(const motion::Motion& source, const Body& sb, const Body
   if (!(tb.leg_length_m > 0)) throw motion::Error(tb.name + ": the target's feet have no leg above them (leg length 0)");
   if (o.method == "gait") return retarget_gait(source, sb, tb, o);
   if (o.method == "kinematic") return retarget_kinematic(source, sb, tb, c, o);
-  return registered().at(o.method)(source, sb, tb, o);
+  return registered().at(o.method)(source, sb, tb, c, o);
 }
 
 }  // namespace puppetry::transfer

@@ -26,7 +26,10 @@ struct RetargetOptions {
   double stride_warp = 1;    // scales the target's steps along its heading, on top of the leg-length ratio
   int ik_iterations = 10;    // per frame, per pass
   int threads = 1;           // for the IK (0: every core)
-  uint64_t seed = 1;         // the gait method's generator
+  uint64_t seed = 1;         // the gait method's generator, the examples method's synthesis
+  // examples method: the target species' example clips (BVH files or folders of them, on the
+  // target's topology); "SPECIES=PATH" for one target only. None for a target: its built-in gaits.
+  std::vector<std::string> examples;
   void validate() const;     // throws motion::Error naming the field
 };
 
@@ -64,8 +67,8 @@ RetargetResult retarget(const motion::Motion& source, const Body& source_body, c
 std::vector<std::string> method_names();
 // The neural methods (retarget/), registered by the binaries that link the networks.
 const std::vector<std::string>& neural_method_names();
-using MethodFunction =
-    std::function<RetargetResult(const motion::Motion& source, const Body& source_body, const Body& target, const RetargetOptions& options)>;
+using MethodFunction = std::function<RetargetResult(const motion::Motion& source, const Body& source_body, const Body& target,
+                                                    const Correspondence& correspondence, const RetargetOptions& options)>;
 void register_method(const std::string& name, MethodFunction method);
 
 // The kinematic method alone.

@@ -103,14 +103,41 @@ TEST(CliRetarget, BadInputExitsTwoNamingTheCulpritAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-// Same inputs, same bytes: both methods, whatever the IK's thread count.
+// Same inputs, same bytes: every method without a network, whatever the thread count.
 TEST(CliRetarget, IsDeterministic) {
-  for (const char* method : {"kinematic", "gait"}) {
+  for (const char* method : {"kinematic", "gait", "examples"}) {
     const std::string a = tmp(std::string("det_a_") + method + ".bvh"), b = tmp(std::string("det_b_") + method + ".bvh");
     ASSERT_EQ(run(std::string("retarget builtin:human-jog --to dog --method ") + method + " -o " + a).status, 0);
     ASSERT_EQ(run(std::string("retarget builtin:human-jog --to dog --method ") + method + " --threads 2 -o " + b).status, 0);
     EXPECT_EQ(puppetry::motion::read_file(a), puppetry::motion::read_file(b)) << method;
   }
+}
+
+// The examples method re-makes the kinematic result from the dog's own clips (its built-in gaits
+// unless given): a jog stays in step with its source, its paws planted; a rig of another topology
+// is refused by name, and examples meant for another species are left to it.
+TEST(CliRetarget, ExamplesMethodFollowsTheSourceOnTheTargetsOwnSteps) {
+  const std::string out = tmp("examples_jog.bvh"), dir = tmp("examples_jog"), summary = tmp("examples_jog.json");
+  Result r = run("retarget builtin:human-jog --to dog --method examples -o " + out + " --summary " + summary + " --validate " + dir + " --no-sim");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read_json(summary)["method"], "examples");
+  const nlohmann::json report = read_json(dir + "/report.json");
+  EXPECT_NE(report["verdict"], "fail");
+  EXPECT_GE(metric(report, "contact_correlation"), 0.8);
+  EXPECT_LT(metric(report, "foot_slip"), 0.15);
+  EXPECT_LT(std::abs(std::log(metric(report, "stride_frequency_ratio"))), std::log(1.25));
+  EXPECT_NEAR(metric(report, "speed_ratio"), 1.0, 0.05);  // the root travels the source's scaled path
+  ASSERT_EQ(run("convert builtin:human-walk -o " + tmp("examples_human.bvh")).status, 0);
+  const std::string never = tmp("examples_never.bvh");
+  fs::remove(never);
+  r = run("retarget builtin:human-jog --to dog --method examples --examples " + tmp("examples_human.bvh") + " -o " + never);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--examples " + tmp("examples_human.bvh")), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("topology"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(never));
+  r = run("retarget builtin:human-jog --to dog --method examples --examples human=" + tmp("examples_human.bvh") + " -o " + never);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(puppetry::motion::read_file(never), puppetry::motion::read_file(out));
 }
 
 // Procedural pairs carry their truth: the kinematic method lands near the dog the generator made.

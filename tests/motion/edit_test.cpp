@@ -155,6 +155,40 @@ TEST(Edit, RestFromFrameKeepsEveryPoseAndRestsInThatFrame) {
   EXPECT_THROW(rest_from_frame(m, m.frame_count()), Error);
 }
 
+TEST(Edit, PoseOntoARigOfTheSameTopologyKeepsEveryBonesDirection) {
+  const Motion m = puppetry::test::human_walk();
+  // Another rig of the same joints: it rests in frame 37's pose, turned a quarter about the up axis
+  // and 1.3 times as large, so every joint's rest frame differs from the clip's.
+  Skeleton rig = rest_from_frame(m, 37).skeleton;
+  const Quat quarter = from_angle_axis(kPi / 2, Vec3::UnitY());
+  for (Joint& j : rig.joints) j.offset = 1.3 * rotate(quarter, j.offset);
+  const Motion r = pose_onto(m, rig);
+  ASSERT_EQ(r.frame_count(), m.frame_count());
+  const Poses a = forward_kinematics(m), b = forward_kinematics(r);
+  double worst_rad = 0;
+  for (int f = 0; f < m.frame_count(); f += 7) {
+    for (int j = 1; j < m.joint_count(); ++j) {
+      const int p = m.skeleton.joints[j].parent;
+      const Vec3 da = a.position(f, j) - a.position(f, p), db = b.position(f, j) - b.position(f, p);
+      if (da.norm() < 1e-6) continue;
+      worst_rad = std::max(worst_rad, std::acos(std::clamp(da.normalized().dot(db.normalized()), -1.0, 1.0)));
+      EXPECT_NEAR(db.norm(), 1.3 * da.norm(), 1e-9);
+    }
+    EXPECT_LT((r.root_position(f) - 1.3 * m.root_position(f)).norm(), 1e-9);
+  }
+  EXPECT_LT(worst_rad, 1e-6);
+  // Onto the clip's own rig resting turned a quarter, the clip's rest pose turns at the root alone
+  // (a rig facing +X instead of +Z is turned whole, not twisted at every joint).
+  Skeleton turned = m.skeleton;
+  for (Joint& j : turned.joints) j.offset = rotate(quarter, j.offset);
+  const Motion back = pose_onto(rest_motion(m.skeleton, 1, m.frame_time_s), turned);
+  EXPECT_LT(angle_between(back.rotation(0, 0), conjugate(quarter)), 1e-9);
+  for (int j = 1; j < turned.joint_count(); ++j) EXPECT_LT(angle_between(back.rotation(0, j), Quat{}), 1e-9) << turned.joints[j].name;
+  Skeleton other = rig;
+  std::swap(other.joints[3].name, other.joints[4].name);
+  EXPECT_THROW(pose_onto(m, other), Error);
+}
+
 TEST(EditShared, MirrorOnRealDogIsAnInvolutionAndKeepsItsSize) {
   REQUIRE_SHARED_DATA();
   const Motion m = read_bvh(puppetry::test::shared_file("mann-dog/bvh/D1_047z_KAN01_004.bvh"));

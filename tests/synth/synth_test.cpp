@@ -153,6 +153,50 @@ TEST(SynthesisQuality, TellsCopiesCoverageAndNovelty) {
   EXPECT_GE(made.global_diversity, made.local_diversity * 0.5);
 }
 
+// A guide galloping in a circle among straight exemplars: the output is as long as the guide, its
+// root travels the guide's path, it turns with it although no exemplar turns, and its patches are
+// the gallop's, not the walk's.
+TEST(GuidedSynthesis, FollowsItsGuidesPathFromTheMatchingExemplar) {
+  const motion::Motion walk = gait("dog", "walk", 6), gallop = gait("dog", "gallop", 6);
+  models::GaitOptions o;
+  o.gait = "gallop", o.seconds = 5, o.yaw_rate_rad_s = 0.6, o.seed = 7, o.fps = 50;
+  const motion::Motion guide = models::generate_gait(models::load_creature("dog"), o).motion;
+  const synth::Synthesis s = synth::synthesize_guided({walk, gallop}, guide, synth::SynthesisOptions{});
+  const motion::Motion out = motion::resample(s.motion, guide.fps());
+  ASSERT_GE(out.frame_count(), guide.frame_count());  // it spans the guide, to a frame past its end at most
+  ASSERT_LE(out.frame_count(), guide.frame_count() + 1);
+  double worst_m = 0;
+  for (int f = 0; f < std::min(out.frame_count(), guide.frame_count()); ++f) {
+    const motion::Vec3 d = out.root_position(f) - guide.root_position(f);
+    worst_m = std::max(worst_m, std::hypot(d.x(), d.z()));
+  }
+  EXPECT_LT(worst_m, 0.01);
+  // Facing: the body's forward axis (hips to head) turns as the guide's, about 3 rad in all.
+  auto facing_rad = [](const motion::Motion& m, int f) {
+    const motion::Poses p = motion::forward_kinematics(motion::crop(m, f, f + 1));
+    const motion::Roles r = motion::detect_roles(m);
+    const motion::Vec3 d = p.position(0, r.find(motion::Role::Head)->joint) - p.position(0, 0);
+    return std::atan2(d.x(), d.z());
+  };
+  double turned_out = 0, turned_guide = 0;
+  for (int f = 1; f < out.frame_count(); ++f) {
+    turned_out += std::remainder(facing_rad(out, f) - facing_rad(out, f - 1), 2 * motion::kPi);
+    turned_guide += std::remainder(facing_rad(guide, f) - facing_rad(guide, f - 1), 2 * motion::kPi);
+  }
+  EXPECT_NEAR(turned_guide, 3.0, 0.3);
+  EXPECT_NEAR(turned_out, turned_guide, 0.3);
+  int from_gallop = 0;
+  for (const auto& [clip, frame] : s.source_frame) from_gallop += clip == 1;
+  EXPECT_GT(from_gallop, 0.9 * s.source_frame.size());
+  EXPECT_LT(stray_from_exemplar_rad(s.motion, gallop), 0.05);
+  // A walking guide takes the walk's patches.
+  const synth::Synthesis w = synth::synthesize_guided({walk, gallop}, gait("dog", "walk", 4), synth::SynthesisOptions{});
+  int from_walk = 0;
+  for (const auto& [clip, frame] : w.source_frame) from_walk += clip == 0;
+  EXPECT_GT(from_walk, 0.9 * w.source_frame.size());
+  EXPECT_THROW(synth::synthesize_guided({walk}, gait("human", "walk", 4), synth::SynthesisOptions{}), motion::Error);
+}
+
 TEST(Synthesis, RefusesWhatItCannotUse) {
   const motion::Motion dog = gait("dog", "walk", 2), human = gait("human", "walk", 2);
   synth::SynthesisOptions o;
