@@ -23,7 +23,7 @@ std::string fmt_cm(double m) {
 
 struct SynthesizeCommand {
   std::vector<std::string> exemplars;
-  std::string output;
+  std::string output, root_path;
   synth::SynthesisOptions options;
   bool no_lock = false;
   FrameOptions frame;
@@ -42,6 +42,8 @@ Runner add_synthesize_command(CLI::App& app) {
                                           "the output back); 0: the exemplars' own")->capture_default_str();
   cmd->add_option("--iterations", o->options.iterations, "Match-and-vote rounds per level")->capture_default_str();
   cmd->add_option("--threads", o->options.threads, "Threads (0: every core)")->capture_default_str();
+  cmd->add_option("--keep-root-path", o->root_path, "Follow this clip's root path (x, z; any skeleton): the output is as long "
+                                                  "as it and faces where it goes; --seconds and --loop do not apply");
   cmd->add_flag("--no-lock", o->no_lock, "Leave the feet as the patches put them (no foot locking)");
   cmd->add_option("-o,--output", o->output, "Output BVH (meters, Y-up)")->required();
   o->frame.add_to(*cmd);
@@ -61,7 +63,20 @@ Runner add_synthesize_command(CLI::App& app) {
     }
     synth::Synthesis s;
     try {
-      s = synth::synthesize(exemplars, o->options);
+      if (o->root_path.empty()) {
+        s = synth::synthesize(exemplars, o->options);
+      } else {
+        if (o->options.loop) throw motion::Error("--keep-root-path: a path to follow does not loop (drop --loop)");
+        motion::Motion path;
+        try {
+          path = load_canonical(o->root_path, o->frame);
+        } catch (const motion::Error& err) {
+          throw motion::Error("--keep-root-path " + o->root_path + ": " + err.what());
+        }
+        synth::GuideOptions g;
+        g.hold_height = g.hold_contacts = false;  // a path only: the exemplars' own height and steps
+        s = synth::synthesize_guided(exemplars, synth::path_guide(path, exemplars), o->options, g);
+      }
     } catch (const motion::Error& err) {
       // The library numbers the exemplars; the user knows them by file.
       std::string what = err.what();

@@ -283,10 +283,10 @@ motion::Motion guide_at(const motion::Motion& guide, double fps) {
   return motion::resample(padded, fps);
 }
 
-// The guide (guided synthesis): its channels that every match holds to, at the matching rate.
+// The guide (guided synthesis) and what of it every match holds to.
 struct Guide {
   const motion::Motion* motion = nullptr;
-  double weight = 1;
+  GuideOptions options;
 };
 
 Synthesis run_synthesis(const std::vector<motion::Motion>& given, const SynthesisOptions& o, const Guide& guide) {
@@ -342,10 +342,11 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
   // then the feet's contacts, so that the exemplars' steps fall in step with the guide's.
   std::vector<int> held;
   if (guided) {
-    held = {0, 1, 2, yaw_channel};
-    for (int c = contact_begin; c < C; ++c) held.push_back(c);
+    held = guide.options.hold_height ? std::vector<int>{0, 1, 2, yaw_channel} : std::vector<int>{0, 2, yaw_channel};
+    if (guide.options.hold_contacts)
+      for (int c = contact_begin; c < C; ++c) held.push_back(c);
   }
-  constexpr size_t kPathChannels = 4;  // held's first: what the first match goes by
+  const size_t path_channels = guide.options.hold_height ? 4 : 3;  // held's first: what the first match goes by
   Features guide_x = guided ? with_contacts(guide_motion) : Features();
   if (guided) {
     // The path's speed and turn as a stride sees them (a mean over half a second): a walk's speed
@@ -370,10 +371,11 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
       mean[c] = m[c];
       scale[c] = sd[c] > 1e-6f ? rotation_sd / sd[c] : 0.0f;
     }
-    // The path's four channels weigh as much as the whole pose's 6·J (√ of their ratio), the
+    // The path's channels weigh as much as the whole pose's 6·J (√ of their ratio), the
     // contacts as a joint: lighter, and the blur of voted patches drifts to standing still.
-    const float path = static_cast<float>(guide.weight * std::sqrt(6.0 * J / kPathChannels));
-    for (size_t k = 0; k < held.size(); ++k) scale[held[k]] *= k < kPathChannels ? path : static_cast<float>(guide.weight);
+    const double weight = guide.options.weight;
+    const float path = static_cast<float>(weight * std::sqrt(6.0 * J / static_cast<double>(path_channels)));
+    for (size_t k = 0; k < held.size(); ++k) scale[held[k]] *= k < path_channels ? path : static_cast<float>(weight);
     for (Features& e : ex) e = (e.rowwise() - mean).array().rowwise() * scale.array();
     if (guided) guide_x = (guide_x.rowwise() - mean).array().rowwise() * scale.array();
   }
@@ -427,8 +429,8 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
         // joint rotations (a rough retarget's), nor its contacts, by which a foot out of step
         // would cost more than standing still; they set the phase in the matches after.
         auto held_of = [&](const Features& x) {
-          Features y(x.rows(), static_cast<Eigen::Index>(kPathChannels));
-          for (size_t k = 0; k < kPathChannels; ++k) y.col(static_cast<Eigen::Index>(k)) = x.col(held[k]);
+          Features y(x.rows(), static_cast<Eigen::Index>(path_channels));
+          for (size_t k = 0; k < path_channels; ++k) y.col(static_cast<Eigen::Index>(k)) = x.col(held[k]);
           return y;
         };
         std::vector<Features> ex_held;
@@ -528,7 +530,8 @@ Synthesis synthesize(const std::vector<motion::Motion>& exemplars, const Synthes
 }
 
 Synthesis synthesize_guided(const std::vector<motion::Motion>& exemplars, const motion::Motion& guide, const SynthesisOptions& options,
-                            double guide_weight) {
+                            const GuideOptions& guide_options) {
+  const double guide_weight = guide_options.weight;
   if (!exemplars.empty()) {
     const std::string differs = skeleton_difference(guide.skeleton, exemplars[0].skeleton);
     if (!differs.empty()) throw motion::Error("synthesize: the guide is on another skeleton (" + differs + ")");
@@ -543,7 +546,50 @@ Synthesis synthesize_guided(const std::vector<motion::Motion>& exemplars, const 
     const int fit = (frames / 2) % 2 == 1 ? frames / 2 : frames / 2 - 1;
     if (fit >= 3) o.patch_frames = std::min(o.patch_frames, fit);
   }
-  return run_synthesis(exemplars, o, {&guide, guide_weight});
+  return run_synthesis(exemplars, o, {&guide, guide_options});
+}
+
+motion::Motion path_guide(const motion::Motion& path, const std::vector<motion::Motion>& exemplars) {
+  if (exemplars.empty()) throw motion::Error("synthesize: give at least one exemplar");
+  if (path.frame_count() < 2) throw motion::Error("--keep-root-path: the path clip has fewer than two frames");
+  // The travel direction, over half a second either side; held where the path stands still.
+  auto travel_yaw = [](const motion::Motion& m, std::vector<char>* moving) {
+    const int F = m.frame_count(), half = std::max(1, static_cast<int>(std::lround(0.25 * m.fps())));
+    std::vector<double> yaw(F, 0.0);
+    moving->assign(F, 0);
+    for (int f = 0; f < F; ++f) {
+      const int a = std::max(0, f - half), b = std::min(F - 1, f + half);
+      const motion::Vec3 d = m.root_position(b) - m.root_position(a);
+      const double speed = std::hypot(d.x(), d.z()) / std::max(1e-9, (b - a) * m.frame_time_s);
+      (*moving)[f] = speed > 0.05;
+      yaw[f] = (*moving)[f] ? std::atan2(d.x(), d.z()) : (f > 0 ? yaw[f - 1] : 0.0);
+    }
+    for (int f = F - 2; f >= 0; --f)  // the start, before the first step, faces the first step's way
+      if (!(*moving)[f] && (*moving)[f + 1]) yaw[f] = yaw[f + 1];
+    return yaw;
+  };
+  // The exemplars' rig: how its root's heading (twist about up) sits from its direction of travel.
+  double s = 0, c = 0;
+  for (const motion::Motion& e : exemplars) {
+    std::vector<char> moving;
+    const std::vector<double> travel = travel_yaw(e, &moving), heading = heading_yaw_rad(e);
+    for (int f = 0; f < e.frame_count(); ++f)
+      if (moving[f]) s += std::sin(travel[f] - heading[f]), c += std::cos(travel[f] - heading[f]);
+  }
+  const double offset = s == 0 && c == 0 ? 0.0 : std::atan2(s, c);
+  const motion::Motion& first = exemplars[0];
+  double height_m = 0;
+  for (int f = 0; f < first.frame_count(); ++f) height_m += first.root_position(f).y() / first.frame_count();
+  const motion::Quat upright = motion::mul(yaw_turn(-heading_yaw_rad(first)[0]), first.rotation(0, 0));
+  std::vector<char> moving;
+  const std::vector<double> yaw = travel_yaw(path, &moving);
+  motion::Motion g = motion::rest_motion(first.skeleton, path.frame_count(), path.frame_time_s);
+  for (int f = 0; f < path.frame_count(); ++f) {
+    for (int j = 1; j < first.joint_count(); ++j) g.rotation(f, j) = first.rotation(0, j), g.translation(f, j) = first.translation(0, j);
+    g.rotation(f, 0) = motion::normalize(motion::mul(yaw_turn(yaw[f] - offset), upright));
+    g.translation(f, 0) = {path.root_position(f).x(), height_m, path.root_position(f).z()};
+  }
+  return g;
 }
 
 }  // namespace puppetry::synth

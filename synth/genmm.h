@@ -62,13 +62,22 @@ Synthesis synthesize(const std::vector<motion::Motion>& exemplars, const Synthes
 // Synthesis that follows a guide: `guide` (canonical, on the exemplars' skeleton, any frame rate;
 // a rough retarget, say) sets the output's length, chooses the coarsest level's patches by the
 // root's path alone (speed and turn in its heading frame, a stride's mean; height), and in every
-// match after holds that path and the feet's contacts to its own (the contacts weighted
-// `guide_weight` against a joint's rotation, the path as much again as the whole pose); the other
-// channels come from the exemplars' patches. The root then travels the guide's path exactly. The output, at the
+// match after holds that path and the feet's contacts to its own (GuideOptions: which, and their
+// weight); the other channels come from the exemplars' patches. The root then travels the guide's path exactly. The output, at the
 // exemplars' rate, spans the guide's time (to its last frame or a frame past it). In this mode features are
 // heading-relative, so a guide may head where no exemplar does. `options.seconds` is not used;
 // `options.loop` must be off; a guide shorter than two patches is matched with patches half its length.
+struct GuideOptions {
+  double weight = 2;          // of the contacts against a joint's rotation (the path's: as much again as the whole pose)
+  bool hold_height = true;    // the root's height held to the guide's
+  bool hold_contacts = true;  // the feet's contacts held to the guide's
+};
 Synthesis synthesize_guided(const std::vector<motion::Motion>& exemplars, const motion::Motion& guide, const SynthesisOptions& options,
-                            double guide_weight = 2);
+                            const GuideOptions& guide_options = {});
+
+// A guide on the exemplars' skeleton that travels `path`'s root path (its x and z, facing where it
+// goes, as the exemplars' root faces where they go), for synthesize_guided with the height and the
+// contacts not held: `synthesize --keep-root-path`. `path`: canonical, any skeleton and rate.
+motion::Motion path_guide(const motion::Motion& path, const std::vector<motion::Motion>& exemplars);
 
 }  // namespace puppetry::synth

@@ -8,6 +8,9 @@
 
 #include "../test_data.h"
 #include "cli.h"
+#include "motion/bvh.h"
+#include "motion/roles.h"
+#include "motion/fk.h"
 
 namespace {
 
@@ -64,6 +67,34 @@ TEST(CliSynthesize, EvalSynthesisMeasuresAgainstTheExemplar) {
   fs::remove(out), fs::remove(json);
 }
 
+// A dog's straight walk and trot made to walk a human's circle: as long as the path, on it, and
+// facing round it, from the exemplars' own steps.
+TEST(CliSynthesize, KeepsTheRootPathOfAnotherClip) {
+  const std::string circle = tmp("syn_circle.bvh"), out = tmp("syn_circle_dog.bvh");
+  ASSERT_EQ(run("gait --creature human --gait walk --yaw-rate 30 --seconds 12 -o " + circle).status, 0);
+  const Result r = run("synthesize builtin:dog-walk builtin:dog-trot --keep-root-path " + circle + " -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const puppetry::motion::Motion path = puppetry::motion::read_bvh(circle), dog = puppetry::motion::read_bvh(out);
+  EXPECT_NEAR(dog.duration_s(), path.duration_s(), 0.05);
+  double worst_m = 0, turned_rad = 0;
+  const puppetry::motion::Roles roles = puppetry::motion::detect_roles(dog);
+  const puppetry::motion::Poses p = puppetry::motion::forward_kinematics(dog);
+  const int head = roles.find(puppetry::motion::Role::Head)->joint;
+  double last = 0;
+  for (int f = 0; f < dog.frame_count(); ++f) {
+    const double t = f * dog.frame_time_s;
+    const puppetry::motion::Vec3 d = dog.root_position(f) - path.root_position(std::min(path.frame_count() - 1, static_cast<int>(std::lround(t / path.frame_time_s))));
+    worst_m = std::max(worst_m, std::hypot(d.x(), d.z()));
+    const puppetry::motion::Vec3 forward = p.position(f, head) - p.position(f, 0);
+    const double yaw = std::atan2(forward.x(), forward.z());
+    if (f > 0) turned_rad += std::remainder(yaw - last, 2 * puppetry::motion::kPi);
+    last = yaw;
+  }
+  EXPECT_LT(worst_m, 0.05);
+  EXPECT_NEAR(turned_rad, 12 * 30 * puppetry::motion::kDegToRad, 0.5);  // a whole circle and some: 6.3 rad
+  fs::remove(circle), fs::remove(out);
+}
+
 TEST(CliSynthesize, BadInputIsNamed) {
   const std::string out = tmp("syn_bad.bvh");
   const std::pair<std::string, std::string> cases[] = {
@@ -71,6 +102,9 @@ TEST(CliSynthesize, BadInputIsNamed) {
       {"synthesize builtin:dog-walk --seconds 0 -o " + out, "--seconds"},
       {"synthesize builtin:dog-walk --patch 4 -o " + out, "--patch"},
       {"synthesize " + puppetry::test::fixture("malformed/missing_brace.bvh") + " -o " + out, "missing_brace.bvh"},
+      {"synthesize builtin:dog-walk --keep-root-path " + puppetry::test::fixture("malformed/missing_brace.bvh") + " -o " + out,
+       "--keep-root-path " + puppetry::test::fixture("malformed/missing_brace.bvh")},
+      {"synthesize builtin:dog-walk --keep-root-path builtin:human-walk --loop -o " + out, "--keep-root-path"},
   };
   for (const auto& [args, named] : cases) {
     const Result r = run(args);
