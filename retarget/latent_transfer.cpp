@@ -258,9 +258,8 @@ class TransferTrainer {
         adam_.zero_grad();
         const torch::Tensor loss = loss_of(std::vector<const WindowData*>(order.begin() + batch_ * batch, order.begin() + (batch_ + 1) * batch));
         loss.backward();
-        const double lr = planned_epochs_ > 0 ? cosine_rate(o_.learning_rate, o_.final_learning_rate_fraction,
-                                                            (epoch_ + static_cast<double>(batch_) / batches) / planned_epochs_)
-                                              : o_.learning_rate;
+        const double lr = cosine_rate(o_.learning_rate, o_.final_learning_rate_fraction,
+                                      run_progress(o_.epochs, o_.minutes, epoch_, batch_, batches, elapsed()));
         adam_.step(lr, o_.weight_decay);
         epoch_loss_ += loss.item<double>();
         ++epoch_batches_;

@@ -220,13 +220,9 @@ class Trainer {
     return out_of_time(elapsed_s) || (planned_epochs_ > 0 && epoch_ >= planned_epochs_);
   }
 
-  // Cosine decay over the run: by epochs, or by time when training by minutes (the plan of epochs
-  // is re-estimated from each epoch's time, and a machine that frees up would raise the rate again).
   double learning_rate(int batches, double elapsed_s) const {
-    double done = 0;
-    if (o_.epochs > 0) done = (epoch_ + static_cast<double>(batch_) / batches) / o_.epochs;
-    if (o_.minutes > 0) done = std::max(done, elapsed_s / (o_.minutes * 60));
-    return cosine_rate(o_.learning_rate, o_.final_learning_rate_fraction, std::min(1.0, done));
+    return cosine_rate(o_.learning_rate, o_.final_learning_rate_fraction,
+                       run_progress(o_.epochs, o_.minutes, epoch_, batch_, batches, elapsed_s));
   }
 
   // A run by minutes plans its epochs after each one from the time it took (the first is slow).
