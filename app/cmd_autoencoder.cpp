@@ -36,24 +36,6 @@ using nlohmann::json;
 std::atomic<bool> g_stop{false};
 extern "C" void on_interrupt(int) { g_stop.store(true); }
 
-// BVH files of the arguments: files as given, directories as their *.bvh sorted by name.
-std::vector<std::string> bvh_files(const std::vector<std::string>& inputs) {
-  std::vector<std::string> files;
-  for (const std::string& in : inputs) {
-    if (!fs::is_directory(in)) {
-      files.push_back(in);
-      continue;
-    }
-    std::vector<std::string> found;
-    for (const auto& e : fs::directory_iterator(in))
-      if (e.is_regular_file() && e.path().extension() == ".bvh") found.push_back(e.path().string());
-    std::sort(found.begin(), found.end());
-    if (found.empty()) throw motion::Error(in + ": no .bvh files in the directory");
-    files.insert(files.end(), found.begin(), found.end());
-  }
-  return files;
-}
-
 std::vector<int> parse_channels(const std::string& text) {
   std::vector<int> out;
   size_t at = 0;
@@ -266,7 +248,7 @@ motion::Motion with_dummy_joints(const motion::Motion& reference, const std::vec
 
 int run_train(TrainCommand& o) {
   retarget::set_cpu_threads(o.threads);
-  const std::vector<std::string> files = bvh_files(o.data);
+  const std::vector<std::string> files = motion::bvh_files(o.data);
   // The model's skeleton (its rest offsets, heading frame and primal joints) is one file's: the first
   // unless named, so that a set mixing rigs of one topology keeps the rig the model is meant for.
   std::string reference_file = files[0];
@@ -452,7 +434,7 @@ Runner add_eval_ae_command(CLI::App& app) {
     const retarget::AeModel model = retarget::load_model(o->model);
     std::vector<retarget::ClipErrors> errors;
     json files = json::array();
-    for (const std::string& f : bvh_files(o->inputs)) {
+    for (const std::string& f : motion::bvh_files(o->inputs)) {
       const motion::Motion clip = retarget::prepare_clip(model, load_canonical(f, o->frame), f);
       const retarget::ClipErrors e = retarget::clip_errors(model, clip);
       const std::string name = fs::path(f).filename().string();

@@ -4,9 +4,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "motion/error.h"
@@ -65,6 +67,24 @@ std::string xml_escape(std::string_view text) {
     }
   }
   return out;
+}
+
+std::vector<std::string> bvh_files(const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const std::string& in : inputs) {
+    if (!fs::is_directory(in)) {
+      files.push_back(in);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& e : fs::directory_iterator(in))
+      if (e.is_regular_file() && e.path().extension() == ".bvh") found.push_back(e.path().string());
+    std::sort(found.begin(), found.end());
+    if (found.empty()) throw Error(in + ": no .bvh files in the directory");
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
 }
 
 }  // namespace puppetry::motion

@@ -11,6 +11,7 @@
 #include "motion/contacts.h"
 #include "motion/edit.h"
 #include "motion/error.h"
+#include "motion/file_io.h"
 #include "motion/normalise.h"
 #include "motion/roles.h"
 #include "synth/feet.h"
@@ -23,16 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kExampleFps = 30;  // the rate the examples are kept at: synthesis matches at 30 fps
-
-std::vector<std::string> bvh_paths(const std::string& path) {
-  if (!fs::is_directory(path)) return {path};
-  std::vector<std::string> found;
-  for (const auto& e : fs::directory_iterator(path))
-    if (e.is_regular_file() && e.path().extension() == ".bvh") found.push_back(e.path().string());
-  std::sort(found.begin(), found.end());
-  if (found.empty()) throw motion::Error("--examples " + path + ": no .bvh files in the folder");
-  return found;
-}
 
 // Each gait of the creature for 8 s, and its default gait turning either way.
 std::vector<motion::Motion> builtin_examples(const transfer::Body& target) {
@@ -71,15 +62,18 @@ motion::Motion onto_target(const motion::Motion& clip, const transfer::Body& tar
 }
 
 std::vector<motion::Motion> load_examples(const transfer::Body& target, const std::vector<std::string>& examples) {
-  std::vector<std::string> files;
+  std::vector<std::string> paths;
   for (const std::string& entry : examples) {
     const size_t eq = entry.find('=');
-    if (eq != std::string::npos && !fs::exists(entry)) {
-      if (entry.substr(0, eq) != target.name) continue;  // another target's
-      for (const std::string& f : bvh_paths(entry.substr(eq + 1))) files.push_back(f);
-    } else {
-      for (const std::string& f : bvh_paths(entry)) files.push_back(f);
-    }
+    const bool named = eq != std::string::npos && !fs::exists(entry);
+    if (named && entry.substr(0, eq) != target.name) continue;  // another target's
+    paths.push_back(named ? entry.substr(eq + 1) : entry);
+  }
+  std::vector<std::string> files;
+  try {
+    files = motion::bvh_files(paths);
+  } catch (const motion::Error& e) {
+    throw motion::Error(std::string("--examples ") + e.what());
   }
   if (files.empty()) return builtin_examples(target);
   std::vector<motion::Motion> out;
@@ -108,7 +102,7 @@ std::vector<uint8_t> contacts_at(const Synthesis& s, int frames, double fps) {
 
 }  // namespace
 
-std::vector<motion::Motion> target_examples(const transfer::Body& target, const std::vector<std::string>& examples) {
+std::shared_ptr<const std::vector<motion::Motion>> target_examples(const transfer::Body& target, const std::vector<std::string>& examples) {
   // Loaded once per target and list: eval-retarget asks for them for every clip, from its threads.
   static std::mutex mutex;
   static std::map<std::string, std::shared_ptr<const std::vector<motion::Motion>>> cache;
@@ -117,7 +111,7 @@ std::vector<motion::Motion> target_examples(const transfer::Body& target, const 
   const std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[key];
   if (!slot) slot = std::make_shared<const std::vector<motion::Motion>>(load_examples(target, examples));
-  return *slot;
+  return slot;
 }
 
 transfer::RetargetResult retarget_examples(const motion::Motion& source, const transfer::Body& source_body, const transfer::Body& target,
@@ -125,11 +119,10 @@ transfer::RetargetResult retarget_examples(const motion::Motion& source, const t
   transfer::RetargetOptions kinematic = options;
   kinematic.method = "kinematic";
   const transfer::RetargetResult guide = transfer::retarget_kinematic(source, source_body, target, correspondence, kinematic);
-  const std::vector<motion::Motion> examples = target_examples(target, options.examples);
-  SynthesisOptions so;
-  so.seed = options.seed;
+  const std::shared_ptr<const std::vector<motion::Motion>> examples = target_examples(target, options.examples);
+  SynthesisOptions so;  // no seed: a guided synthesis starts from its guide, not from random pieces
   so.threads = options.threads;
-  const Synthesis s = synthesize_guided(examples, guide.motion, so);
+  const Synthesis s = synthesize_guided(*examples, guide.motion, so);
   transfer::RetargetResult out;
   out.motion = motion::resample(s.motion, guide.motion.fps());
   if (out.motion.frame_count() > guide.motion.frame_count()) out.motion = motion::crop(out.motion, 0, guide.motion.frame_count());

@@ -26,7 +26,7 @@ struct RetargetOptions {
   double stride_warp = 1;    // scales the target's steps along its heading, on top of the leg-length ratio
   int ik_iterations = 10;    // per frame, per pass
   int threads = 1;           // for the IK (0: every core)
-  uint64_t seed = 1;         // the gait method's generator, the examples method's synthesis
+  uint64_t seed = 1;         // the gait method's generator
   // examples method: the target species' example clips (BVH files or folders of them, on the
   // target's topology); "SPECIES=PATH" for one target only. None for a target: its built-in gaits.
   std::vector<std::string> examples;
