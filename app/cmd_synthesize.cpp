@@ -44,6 +44,11 @@ Runner add_synthesize_command(CLI::App& app) {
   cmd->add_option("--threads", o->options.threads, "Threads (0: every core)")->capture_default_str();
   cmd->add_option("--keep-root-path", o->root_path, "Follow this clip's root path (x, z; any skeleton): the output is as long "
                                                   "as it and faces where it goes; --seconds and --loop do not apply");
+  cmd->add_flag("--copy-runs", o->options.copy_runs,
+                "Copy the runs of exemplar frames the matches point at, cross-faded at their seams, instead of each frame the mean "
+                "of the patches over it (GenMM's vote): feet stay planted, but a still stretch replays a few frames");
+  cmd->add_option("--seam-cost", o->options.seam_cost, "What a seam between exemplar runs costs, in median nearest-patch "
+                                                      "distances: higher, longer runs (with --copy-runs)")->capture_default_str();
   cmd->add_flag("--no-lock", o->no_lock, "Leave the feet as the patches put them (no foot locking)");
   cmd->add_option("-o,--output", o->output, "Output BVH (meters, Y-up)")->required();
   o->frame.add_to(*cmd);
@@ -89,9 +94,10 @@ Runner add_synthesize_command(CLI::App& app) {
     motion::IkSummary ik;
     if (!o->no_lock) ik = synth::lock_feet(s.motion, exemplars[0], s.contact, o->options.threads > 0 ? o->options.threads : 2);
     motion::write_file_atomic(o->output, motion::format_bvh(s.motion));
-    std::fprintf(stderr, "synthesize: %d frames (%.1f s) from %zu exemplar(s), %d frames, in %.3f s (%d levels), coverage %.2f%s -> %s\n",
+    const std::string runs = o->options.copy_runs ? ", " + std::to_string(s.summary.seams) + " seams" : "";
+    std::fprintf(stderr, "synthesize: %d frames (%.1f s) from %zu exemplar(s), %d frames, in %.3f s (%d levels), coverage %.2f%s%s -> %s\n",
                  s.summary.frames, s.summary.frames * s.motion.frame_time_s, exemplars.size(), s.summary.exemplar_frames,
-                 s.summary.seconds, s.summary.levels, s.summary.coverage,
+                 s.summary.seconds, s.summary.levels, s.summary.coverage, runs.c_str(),
                  o->no_lock ? "" : (", feet locked (IK misses " + fmt_cm(ik.mean_miss_m) + " mean)").c_str(),
                  o->output.c_str());
     return kExitOk;

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "motion/contacts.h"
+#include "motion/fk.h"
 
 #include "motion/roles.h"
 #include "transfer/body.h"
@@ -9,10 +13,36 @@
 
 namespace puppetry::synth {
 
+std::vector<int> still_soles(const motion::Motion& exemplar, const motion::Roles& roles) {
+  const motion::ContactLabels labels = motion::label_contacts(exemplar, roles);
+  const motion::Poses poses = motion::forward_kinematics(exemplar);
+  std::vector<int> soles;
+  for (size_t k = 0; k < roles.feet().size(); ++k) {
+    const int foot = roles.feet()[k];
+    int best = foot;
+    double least = std::numeric_limits<double>::infinity();
+    for (int point : exemplar.skeleton.subtree_points(foot)) {
+      double travel_m = 0;
+      int frames = 0;
+      for (int f = 1; f < exemplar.frame_count(); ++f) {
+        if (!labels.in_contact(static_cast<int>(k), f) || !labels.in_contact(static_cast<int>(k), f - 1)) continue;
+        const motion::Vec3 d = poses.position(f, point) - poses.position(f - 1, point);
+        travel_m += std::hypot(d.x(), d.z()), ++frames;
+      }
+      const double mean_m = frames > 0 ? travel_m / frames : 0;
+      if (mean_m < least - 1e-9) least = mean_m, best = point;
+    }
+    soles.push_back(best);
+  }
+  return soles;
+}
+
 motion::IkSummary lock_feet(motion::Motion& m, const motion::Motion& exemplar, const std::vector<uint8_t>& contact, int threads) {
   const motion::Roles roles = motion::detect_roles(exemplar);
   if (roles.feet().empty()) return {};
-  return lock_feet(m, transfer::body_of_clip(exemplar, roles, "exemplar"), roles.feet(), contact, threads);
+  transfer::Body body = transfer::body_of_clip(exemplar, roles, "exemplar");
+  body.soles = still_soles(exemplar, roles);
+  return lock_feet(m, body, roles.feet(), contact, threads);
 }
 
 motion::IkSummary lock_feet(motion::Motion& m, const transfer::Body& body, const std::vector<int>& contact_feet,

@@ -10,6 +10,11 @@
 
 namespace puppetry::synth {
 
+// Each foot's point to hold (roles order): of its subtree's joints and end sites, the one that
+// moves least in `exemplar` while its own labels hold that foot down: a paw's toe tip, which
+// stays put, not its ankle, which rolls forward over it (held, it swung the toes along the floor).
+std::vector<int> still_soles(const motion::Motion& exemplar, const motion::Roles& roles);
+
 // `motion` on `exemplar`'s skeleton, both canonical; `contact` ([foot * frames + frame], the
 // exemplar's feet in roles order: Synthesis::contact) says when each foot is down (empty: labelled
 // from `motion` itself). A body without feet (a snake) is left as it is (an empty summary).

@@ -27,6 +27,8 @@ bool SynthesisOptions::Validate(std::string* why) const {
   if (!(alpha > 0)) return bad("alpha: above 0");
   if (pca_dims < 0) return bad("PCA dimensions: 0 (none) or more");
   if (!(fps >= 0) || fps > 1000) return bad("--fps: from 0 (the exemplars' own) to 1000");
+  if (!(seam_blend_s > 0) || seam_blend_s > 1) return bad("seam blend: above 0 and at most 1 s");
+  if (!(seam_cost >= 0)) return bad("--seam-cost: 0 or more");
   return true;
 }
 
@@ -49,28 +51,44 @@ std::vector<double> heading_yaw_rad(const motion::Motion& m) {
   return yaw;
 }
 
+// The heading copied runs are laid by: the root's twist averaged over a second (a stride), so
+// that a seam between two phases of a stride's sway does not turn the rest of the output by it.
+std::vector<double> travel_heading_yaw_rad(const motion::Motion& m) {
+  const std::vector<double> yaw = heading_yaw_rad(m);
+  const int F = m.frame_count(), half = std::max(1, static_cast<int>(std::lround(0.5 * m.fps())));
+  std::vector<double> sums(F + 1, 0.0), out(F);
+  for (int f = 0; f < F; ++f) sums[f + 1] = sums[f] + yaw[f];
+  for (int f = 0; f < F; ++f) {
+    const int a = std::max(0, f - half), b = std::min(F, f + half + 1);
+    out[f] = (sums[b] - sums[a]) / (b - a);
+  }
+  return out;
+}
+
 motion::Quat yaw_turn(double yaw_rad) { return {std::cos(yaw_rad / 2), 0, std::sin(yaw_rad / 2), 0}; }
 
-// With `heading_local` (guided synthesis), the root's velocity is in its heading frame, its
-// rotation is relative to its heading, and a last channel holds the heading's turn a frame: a
-// source may walk where no exemplar walks.
-Features features_of(const motion::Motion& m, bool heading_local = false) {
+// With `heading_local` (guided synthesis, copied runs), the root's velocity is in its heading
+// frame, its rotation is relative to its heading, and a last channel holds the heading's turn a
+// frame: a source may walk where no exemplar walks. Velocities are central differences; with
+// `for_runs` each frame's step to the next (the last frame's: the one before), which sum back to
+// the exemplar's own path exactly, in its travel heading.
+Features features_of(const motion::Motion& m, bool heading_local = false, bool for_runs = false) {
   const int F = m.frame_count(), J = m.joint_count();
+  const bool forward = for_runs;
   Features x(F, kRootChannels + 6 * J + (heading_local ? 1 : 0));
-  const std::vector<double> yaw = heading_local ? heading_yaw_rad(m) : std::vector<double>(F, 0.0);
+  const std::vector<double> yaw = !heading_local ? std::vector<double>(F, 0.0) : for_runs ? travel_heading_yaw_rad(m) : heading_yaw_rad(m);
   for (int f = 0; f < F; ++f) {
     const motion::Vec3& p = m.root_position(f);
-    const motion::Vec3& next = m.root_position(std::min(f + 1, F - 1));
-    const motion::Vec3& prev = m.root_position(std::max(f - 1, 0));
-    const int after = std::min(f + 1, F - 1), before = std::max(f - 1, 0);
+    const int after = forward ? std::max(1, std::min(f + 1, F - 1)) : std::min(f + 1, F - 1);
+    const int before = forward ? after - 1 : std::max(f - 1, 0);
     const double span = std::max(1, after - before);
-    const motion::Quat unturn = yaw_turn(-yaw[f]);
-    const motion::Vec3 v = motion::rotate(unturn, (next - prev) / span);
+    const motion::Quat unturn = yaw_turn(-yaw[forward ? before : f]);
+    const motion::Vec3 v = motion::rotate(unturn, (m.root_position(after) - m.root_position(before)) / span);
     x(f, 0) = static_cast<float>(v.x());
     x(f, 1) = static_cast<float>(p.y());
     x(f, 2) = static_cast<float>(v.z());
     for (int j = 0; j < J; ++j) {
-      const std::array<double, 6> r = motion::to_6d(j == 0 ? motion::mul(unturn, m.rotation(f, 0)) : m.rotation(f, j));
+      const std::array<double, 6> r = motion::to_6d(j == 0 ? motion::mul(yaw_turn(-yaw[f]), m.rotation(f, 0)) : m.rotation(f, j));
       for (int k = 0; k < 6; ++k) x(f, kRootChannels + 6 * j + k) = static_cast<float>(r[k]);
     }
     if (heading_local) x(f, kRootChannels + 6 * J) = static_cast<float>((yaw[after] - yaw[before]) / span);
@@ -123,10 +141,10 @@ Features patches(const std::vector<Features>& clips, int p, bool wrap, std::vect
   return out;
 }
 
-// For each query row, the key row of least distance normalised by that key's best distance to any
-// query (GenMM's bidirectional similarity: a key already matched closely costs more to reuse);
-// an infinite `alpha`: the plain nearest.
-std::vector<int> nearest_keys(const Features& q, const Features& k, float alpha, int threads) {
+// [query, key]: the squared distance of each query row to each key row, normalised by that key's
+// best distance to any query (GenMM's bidirectional similarity: a key already matched closely
+// costs more to reuse); an infinite `alpha`: the plain distance.
+Eigen::MatrixXf patch_distances(const Features& q, const Features& k, float alpha, int threads) {
   const Eigen::Index N = q.rows(), M = k.rows();
   const Eigen::VectorXf qn = q.rowwise().squaredNorm(), kn = k.rowwise().squaredNorm();
   Eigen::MatrixXf d(N, M);  // column-major: a column per key
@@ -140,23 +158,60 @@ std::vector<int> nearest_keys(const Features& q, const Features& k, float alpha,
     block.rowwise() += kn.transpose();
     d.middleRows(a, b - a) = block.cwiseMax(0.0f);
   });
-  std::vector<int> nn(N);
-  if (!std::isfinite(alpha)) {  // plain nearest neighbours
-    for (Eigen::Index i = 0; i < N; ++i) {
-      Eigen::Index j = 0;
-      d.row(i).minCoeff(&j);
-      nn[i] = static_cast<int>(j);
-    }
-    return nn;
+  if (std::isfinite(alpha)) {
+    const Eigen::RowVectorXf least = d.colwise().minCoeff();
+    d = d.array().rowwise() * (least.array() + alpha).inverse();
   }
-  const Eigen::RowVectorXf least = d.colwise().minCoeff();
-  const Eigen::RowVectorXf scale = (least.array() + alpha).inverse();
-  for (Eigen::Index i = 0; i < N; ++i) {
+  return d;
+}
+
+// For each query row, the key of least patch_distances().
+std::vector<int> nearest_keys(const Features& q, const Features& k, float alpha, int threads) {
+  const Eigen::MatrixXf d = patch_distances(q, k, alpha, threads);
+  std::vector<int> nn(d.rows());
+  for (Eigen::Index i = 0; i < d.rows(); ++i) {
     Eigen::Index j = 0;
-    (d.row(i).array() * scale.array()).minCoeff(&j);
+    d.row(i).minCoeff(&j);
     nn[i] = static_cast<int>(j);
   }
   return nn;
+}
+
+// For each query patch (one per output frame start), a key chosen so that the keys run on in
+// step (query t + 1 takes key + 1 of the same clip) unless a seam pays for itself: the path of
+// least summed patch_distances() plus `seam_cost` times the median nearest distance per seam
+// (Viterbi over every key, the jump to the best previous state in one pass).
+std::vector<int> coherent_keys(const Eigen::MatrixXf& d, const std::vector<std::pair<int, int>>& key_origin, double seam_cost) {
+  const Eigen::Index T = d.rows(), M = d.cols();
+  Eigen::VectorXf nearest = d.rowwise().minCoeff();
+  std::vector<float> sorted(nearest.data(), nearest.data() + T);
+  std::nth_element(sorted.begin(), sorted.begin() + T / 2, sorted.end());
+  const float seam = static_cast<float>(seam_cost) * std::max(sorted[T / 2], 1e-6f);
+  std::vector<char> follows(M, 0);  // key j is key j − 1 a frame on
+  for (Eigen::Index j = 1; j < M; ++j)
+    follows[j] = key_origin[j].first == key_origin[j - 1].first && key_origin[j].second == key_origin[j - 1].second + 1;
+  std::vector<uint8_t> continued(static_cast<size_t>(T * M), 0);
+  std::vector<int> best_before(T, 0);  // at each query, the best state of the query before
+  Eigen::VectorXf acc = d.row(0).transpose(), next(M);
+  for (Eigen::Index t = 1; t < T; ++t) {
+    Eigen::Index b = 0;
+    const float jump = acc.minCoeff(&b) + seam;
+    best_before[t] = static_cast<int>(b);
+    for (Eigen::Index j = 0; j < M; ++j) {
+      const bool run_on = follows[j] && acc[j - 1] <= jump;
+      continued[static_cast<size_t>(t * M + j)] = run_on;
+      next[j] = d(t, j) + (run_on ? acc[j - 1] : jump);
+    }
+    std::swap(acc, next);
+  }
+  std::vector<int> keys(T);
+  Eigen::Index j = 0;
+  acc.minCoeff(&j);
+  for (Eigen::Index t = T - 1; t >= 0; --t) {
+    keys[t] = static_cast<int>(j);
+    if (t > 0) j = continued[static_cast<size_t>(t * M + j)] ? j - 1 : best_before[t];
+  }
+  return keys;
 }
 
 // The first `dims` principal directions of `keys`' rows (D × dims, orthonormal) and their mean.
@@ -223,6 +278,43 @@ Features vote(const Features& keys, const std::vector<int>& nn, int frames, int 
     }
   }
   for (int t = 0; t < frames; ++t) out.row(t) /= std::max(1.0f, count[t]);
+  return out;
+}
+
+// The output as the exemplar runs `source` ([frame]: clip, frame) points at, each run copied whole
+// and run on `ramp` frames past its ends, cross-faded there with its neighbours (weights that sum
+// to one): within a run the legs, the root's path and the contacts are one exemplar's, so a
+// planted foot stays put, where a mean of patches from different steps slides.
+Features copy_runs(const std::vector<Features>& ex, const std::vector<std::pair<int, int>>& source, int ramp, bool wrap) {
+  const int F = static_cast<int>(source.size());
+  auto follows = [&](int t) {  // frame t continues frame t − 1's run
+    const int u = wrap ? (t + F - 1) % F : t - 1;
+    return u >= 0 && source[t].first == source[u].first && source[t].second == source[u].second + 1;
+  };
+  std::vector<int> starts;  // with `wrap`, the last run runs on round the end into the first
+  for (int t = 0; t < F; ++t)
+    if (!follows(t)) starts.push_back(t);
+  if (starts.empty()) starts.push_back(0);  // one run round a loop: cross-faded with itself at 0
+  auto rise = [](double x) { x = std::clamp(x, 0.0, 1.0); return x * x * (3 - 2 * x); };
+  Features out = Features::Zero(F, ex[0].cols());
+  Eigen::VectorXf weight_sum = Eigen::VectorXf::Zero(F);
+  const int runs = static_cast<int>(starts.size());
+  for (int r = 0; r < runs; ++r) {
+    const int a = starts[r], b = r + 1 < runs ? starts[r + 1] : (wrap ? starts[0] + F : F);  // [a, b)
+    const auto [clip, from] = source[a];
+    const int L = static_cast<int>(ex[clip].rows());
+    const bool fade_in = wrap || a > 0, fade_out = wrap || b < F;
+    for (int u = a - (fade_in ? ramp : 0); u < b + (fade_out ? ramp : 0); ++u) {
+      // A smooth step up over the ramp frames either side of the seam before a, down over b's.
+      const double w = (fade_in ? rise((u - a + ramp + 0.5) / (2.0 * ramp)) : 1.0) *
+                       (fade_out ? 1.0 - rise((u - b + ramp + 0.5) / (2.0 * ramp)) : 1.0);
+      const int t = wrap ? ((u % F) + F) % F : u;
+      if (w <= 0 || t < 0 || t >= F) continue;
+      out.row(t) += static_cast<float>(w) * ex[clip].row(std::clamp(from + (u - a), 0, L - 1));
+      weight_sum[t] += static_cast<float>(w);
+    }
+  }
+  for (int t = 0; t < F; ++t) out.row(t) /= std::max(1e-6f, weight_sum[t]);
   return out;
 }
 
@@ -323,8 +415,8 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
   int shortest = 1 << 30, total = 0;
   const motion::Roles roles = motion::detect_roles(exemplars[0]);
   const std::vector<int> feet = roles.feet();
-  auto with_contacts = [&](const motion::Motion& m) {
-    Features x = features_of(m, guided);
+  auto with_contacts = [&](const motion::Motion& m, bool heading_local, bool for_runs) {
+    Features x = features_of(m, heading_local, for_runs);
     const motion::ContactLabels labels = motion::label_contacts(m, roles);
     x.conservativeResize(Eigen::NoChange, x.cols() + static_cast<Eigen::Index>(feet.size()));
     for (size_t k = 0; k < feet.size(); ++k)
@@ -332,7 +424,7 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
     return x;
   };
   for (const motion::Motion& m : exemplars) {
-    ex.push_back(with_contacts(m));
+    ex.push_back(with_contacts(m, guided, false));
     shortest = std::min(shortest, m.frame_count()), total += m.frame_count();
   }
   const int C = static_cast<int>(ex[0].cols());
@@ -347,7 +439,7 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
       for (int c = contact_begin; c < C; ++c) held.push_back(c);
   }
   const size_t path_channels = guide.options.hold_height ? 4 : 3;  // held's first: what the first match goes by
-  Features guide_x = guided ? with_contacts(guide_motion) : Features();
+  Features guide_x = guided ? with_contacts(guide_motion, guided, false) : Features();
   if (guided) {
     // The path's speed and turn as a stride sees them (a mean over half a second): a walk's speed
     // swings within each stride, and a patch matched on that swing is as likely a shuffle's.
@@ -439,46 +531,88 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
         syn = vote(keys, nn, L, p, C, o.loop);
         continue;
       }
-      nn = reduce ? nearest_keys(project_patches({syn}, p, o.loop, basis, threads), reduced_keys, alpha, threads)
-                  : nearest_keys(patches({syn}, p, o.loop), keys, alpha, threads);
+      const Features queries = reduce ? project_patches({syn}, p, o.loop, basis, threads) : patches({syn}, p, o.loop);
+      const Features& against = reduce ? reduced_keys : keys;
+      if (o.copy_runs && level == 0 && it == o.iterations - 1) {
+        nn = coherent_keys(patch_distances(queries, against, alpha, threads), key_origin, o.seam_cost);
+        break;  // the output is copied from these runs below, not voted
+      }
+      nn = nearest_keys(queries, against, alpha, threads);
       syn = vote(keys, nn, L, p, C, o.loop);
     }
+  }
+
+  // The patch starting at each frame (past the last one: the last) and the frame's place in it.
+  std::vector<std::pair<int, int>> sources(frames);
+  const int queries = static_cast<int>(nn.size());
+  for (int t = 0; t < frames; ++t) {
+    const int i = std::min(t, queries - 1);
+    sources[t] = {key_origin[nn[i]].first, key_origin[nn[i]].second + t - i};
+  }
+  // Copied runs are laid end to end in their own heading frames, each run on from where the one
+  // before left the root (world channels cross-faded between runs heading apart spin the body).
+  Features copied;
+  if (o.copy_runs) {
+    std::vector<Features> runs_from;
+    for (const motion::Motion& e : exemplars) runs_from.push_back(with_contacts(e, true, true));
+    copied = copy_runs(runs_from, sources, std::max(1, static_cast<int>(std::lround(o.seam_blend_s * first.fps()))), o.loop);
   }
 
   // Back to a motion: rotations from 6D, the root's path integrated from its velocity.
   Synthesis out;
   motion::Motion& m = out.motion;
   m = motion::rest_motion(first.skeleton, frames, first.frame_time_s);
-  auto channel = [&](int t, int c) { return scale[c] > 0 ? syn(t, c) / scale[c] + mean[c] : mean[c]; };
+  // A channel in its own units, and where the contacts start, copied or voted.
+  auto value = [&](int t, int c) -> double {
+    if (o.copy_runs) return copied(t, c);
+    return scale[c] > 0 ? syn(t, c) / scale[c] + mean[c] : mean[c];
+  };
+  const int contacts_at = o.copy_runs ? rotation_end + 1 : contact_begin;
   out.feet = feet;
   out.contact.assign(feet.size() * frames, 0);
   for (size_t k = 0; k < feet.size(); ++k)
-    for (int t = 0; t < frames; ++t) out.contact[k * frames + t] = channel(t, contact_begin + static_cast<int>(k)) > 0.5;
-  // Guided, the root travels the guide's path exactly (its heading and velocity); the rest is voted.
-  const std::vector<double> guide_yaw = guided ? heading_yaw_rad(guide_motion) : std::vector<double>(frames, 0.0);
+    for (int t = 0; t < frames; ++t) out.contact[k * frames + t] = value(t, contacts_at + static_cast<int>(k)) > 0.5;
+  // The heading: guided, the guide's (the root travels its path exactly; the rest is the
+  // exemplars'); copied, the runs' turns summed from where the first run starts; voted, in the
+  // world rotation itself.
+  std::vector<double> yaw(frames, 0.0);
+  if (guided) {
+    yaw = heading_yaw_rad(guide_motion);
+  } else if (o.copy_runs) {
+    std::vector<double> turn(frames);
+    double total = 0;
+    for (int t = 0; t < frames; ++t) total += turn[t] = value(t, rotation_end);
+    if (o.loop) {  // a loop turns whole turns only, so that its end heads where its start does
+      const double off = total - 2 * motion::kPi * std::round(total / (2 * motion::kPi));
+      for (double& v : turn) v -= off / frames;
+    }
+    yaw[0] = travel_heading_yaw_rad(exemplars[sources[0].first])[sources[0].second];
+    for (int t = 1; t < frames; ++t) yaw[t] = yaw[t - 1] + turn[t - 1];
+  }
+  const bool local = guided || o.copy_runs;
   for (int t = 0; t < frames; ++t) {
     for (int j = 0; j < J; ++j) {
       std::array<double, 6> r;
-      for (int k = 0; k < 6; ++k) r[k] = syn(t, kRootChannels + 6 * j + k);
-      m.rotation(t, j) = guided && j == 0 ? motion::normalize(motion::mul(yaw_turn(guide_yaw[t]), motion::from_6d(r))) : motion::from_6d(r);
+      for (int k = 0; k < 6; ++k) r[k] = o.copy_runs ? copied(t, kRootChannels + 6 * j + k) : syn(t, kRootChannels + 6 * j + k);
+      m.rotation(t, j) = local && j == 0 ? motion::normalize(motion::mul(yaw_turn(yaw[t]), motion::from_6d(r))) : motion::from_6d(r);
       if (j > 0) m.translation(t, j) = first.translation(0, j);  // position channels below the root: as the first frame
     }
     if (guided) {
       const motion::Vec3& g = guide_motion.root_position(t);
-      m.translation(t, 0) = {g.x(), channel(t, 1), g.z()};
-      continue;
+      m.translation(t, 0) = {g.x(), value(t, 1), g.z()};
+    } else if (t == 0) {
+      const motion::Vec3& p0 = o.copy_runs ? exemplars[sources[0].first].root_position(sources[0].second) : first.root_position(0);
+      m.translation(t, 0) = {p0.x(), value(t, 1), p0.z()};
+    } else if (o.copy_runs) {  // each frame's step to the next, in its heading frame
+      const motion::Vec3 step = motion::rotate(yaw_turn(yaw[t - 1]), motion::Vec3(value(t - 1, 0), 0, value(t - 1, 2)));
+      m.translation(t, 0) = {m.root_position(t - 1).x() + step.x(), value(t, 1), m.root_position(t - 1).z() + step.z()};
+    } else {
+      m.translation(t, 0) = {m.root_position(t - 1).x() + value(t, 0), value(t, 1), m.root_position(t - 1).z() + value(t, 2)};
     }
-    const motion::Vec3 previous = t == 0 ? first.root_position(0) : m.root_position(t - 1);
-    const double vx = channel(t, 0), vz = channel(t, 2);
-    m.translation(t, 0) = {t == 0 ? previous.x() : previous.x() + vx, channel(t, 1), t == 0 ? previous.z() : previous.z() + vz};
   }
-  out.source_frame.resize(frames);
-  const int queries = static_cast<int>(nn.size());
-  for (int t = 0; t < frames; ++t) {
-    // The patch starting here (or the last one) and its offset into the exemplar.
-    const int i = std::min(t, queries - 1), k = t - i;
-    out.source_frame[t] = {key_origin[nn[i]].first, key_origin[nn[i]].second + k};
-  }
+  out.source_frame = sources;
+  if (o.copy_runs)
+    for (int t = 1; t < frames; ++t) out.summary.seams += !(sources[t].first == sources[t - 1].first && sources[t].second == sources[t - 1].second + 1);
   std::vector<std::vector<char>> used;
   for (const motion::Motion& e : exemplars) used.emplace_back(e.frame_count(), 0);
   int covered = 0;

@@ -27,6 +27,17 @@ struct SynthesisOptions {
   // Patches are compared in their first this many principal components (of the exemplar's patches
   // at each level; 0: in full). 64 kept the matches and cut the distance products fourfold.
   int pca_dims = 64;
+  // The output made of the runs of exemplar frames the finest matches point at, laid end to end
+  // in their travel heading and cross-faded over seam_blend_s either side of each seam, instead
+  // of each frame the mean of the patches over it (GenMM's vote). Within a run legs, root and
+  // contacts are one exemplar's, so planted feet stay planted where the mean of patches from
+  // different steps slides; but where the matches sit on one still patch (GenMM on a clip that
+  // starts standing) the runs replay its few frames over and over. Off by default (bench/README).
+  bool copy_runs = false;
+  double seam_blend_s = 0.1;
+  // The finest matches, for copy_runs, as a path (Viterbi) that pays this many median nearest
+  // distances a seam: patches a little worse that run on in step beat the nearest, which jump.
+  double seam_cost = 100;
   bool loop = false;            // the output's end runs on into its start
   int threads = 0;              // for the distance products (0: the hardware's)
   bool Validate(std::string* why) const;
@@ -39,13 +50,15 @@ struct SynthesisSummary {
   // Share of the exemplars' frames inside some output patch's nearest exemplar patch at the finest
   // level: how much of the exemplars the output uses (GenMM's matches, not GANimator's threshold).
   double coverage = 0;
+  int seams = 0;                // with copy_runs: where the output jumps from one exemplar run to another
 };
 
 struct Synthesis {
   motion::Motion motion;        // on the first exemplar's skeleton, at the exemplars' frame rate
   SynthesisSummary summary;
   // [frame]: the exemplar frame (exemplar index, frame) the finest level's patch starting at this
-  // frame (past the last patch: the last one) matched, at this frame's place in it.
+  // frame (past the last patch: the last one) matched, at this frame's place in it; with
+  // copy_runs, the frame copied there.
   std::vector<std::pair<int, int>> source_frame;
   // The exemplars' foot contacts carried along as channels, as GenMM does, so that the output's
   // stances are the exemplars' and not guessed from its (blurred) feet: the feet (joints) and

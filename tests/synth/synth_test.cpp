@@ -51,6 +51,29 @@ bool same_rotations(const motion::Motion& a, const motion::Motion& b) {
   return a.rotations.size() == b.rotations.size();
 }
 
+// Each foot's slowest point near the floor, as validate's foot_slip sees it: its median speed
+// over the frames where some point of the foot is within 2 cm of the floor, m/s.
+double sole_slip_m_s(const motion::Motion& m) {
+  const motion::Roles roles = motion::detect_roles(m);
+  const motion::Poses poses = motion::forward_kinematics(m);
+  std::vector<double> speeds;
+  for (int foot : roles.feet()) {
+    for (int f = 1; f < m.frame_count(); ++f) {
+      double v = -1;
+      for (int p : m.skeleton.subtree_points(foot)) {
+        if (poses.position(f, p).y() > 0.02 || poses.position(f - 1, p).y() > 0.02) continue;
+        const motion::Vec3 d = poses.position(f, p) - poses.position(f - 1, p);
+        const double speed = std::hypot(d.x(), d.z()) / m.frame_time_s;
+        v = v < 0 ? speed : std::min(v, speed);
+      }
+      if (v >= 0) speeds.push_back(v);
+    }
+  }
+  if (speeds.empty()) return 0;
+  std::nth_element(speeds.begin(), speeds.begin() + speeds.size() / 2, speeds.end());
+  return speeds[speeds.size() / 2];
+}
+
 TEST(Synthesis, MakesTheLengthAskedForFromTheExemplarsPoses) {
   const motion::Motion walk = gait("dog", "walk", 4);
   synth::SynthesisOptions o;
@@ -114,20 +137,59 @@ TEST(Synthesis, SeveralExemplarsAndLockedFeet) {
   const motion::IkSummary ik = synth::lock_feet(s.motion, walk, s.contact);
   EXPECT_GT(ik.frames, 0);
   EXPECT_LT(ik.mean_miss_m, 0.01);
-  // Locked: a foot the labels put down barely moves while it is down.
-  const motion::Roles roles = models::load_creature("dog").roles();
-  const motion::ContactLabels labels = motion::label_contacts(s.motion, roles);
-  const motion::Poses poses = motion::forward_kinematics(s.motion);
-  double slide = 0;
-  int down = 0;
-  for (size_t k = 0; k < labels.feet.size(); ++k) {
-    for (int f = 1; f < labels.frames; ++f) {
-      if (!labels.in_contact(static_cast<int>(k), f) || !labels.in_contact(static_cast<int>(k), f - 1)) continue;
-      const motion::Vec3 d = poses.position(f, labels.feet[k]) - poses.position(f - 1, labels.feet[k]);
-      slide += std::hypot(d.x(), d.z()), ++down;
-    }
+  // Locked: a foot on the floor barely slides (its stillest point; a paw rolls over its toes).
+  EXPECT_LT(sole_slip_m_s(s.motion), 0.1) << "median speed of feet on the floor, m/s";
+}
+
+// Locking a clean clip on its own contacts leaves its planted feet planted: the dog's ankle rolls
+// over its toes in stance, and held instead of the toes it swept them along the floor (0.25 m/s
+// after locking the built-in trot, 0.00 before), so each foot holds its stillest point.
+TEST(Synthesis, LockingACleanClipOnItsOwnContactsKeepsItsFeetStill) {
+  for (const auto& [creature, name] : {std::pair<std::string, std::string>{"dog", "trot"}, {"hexapod", "tripod"}, {"human", "walk"}}) {
+    const motion::Motion clip = gait(creature, name, 3);
+    const motion::Roles roles = motion::detect_roles(clip);
+    const std::vector<int> soles = synth::still_soles(clip, roles);
+    ASSERT_EQ(soles.size(), roles.feet().size());
+    const motion::ContactLabels labels = motion::label_contacts(clip, roles);
+    std::vector<uint8_t> contact(roles.feet().size() * clip.frame_count());
+    for (size_t k = 0; k < roles.feet().size(); ++k)
+      for (int f = 0; f < clip.frame_count(); ++f) contact[k * clip.frame_count() + f] = labels.in_contact(static_cast<int>(k), f);
+    motion::Motion locked = clip;
+    synth::lock_feet(locked, clip, contact);
+    const double before = sole_slip_m_s(clip), after = sole_slip_m_s(locked);
+    EXPECT_LT(after, before + 0.03) << creature << " " << name << ": " << before << " -> " << after << " m/s";
   }
-  EXPECT_LT(slide / std::max(1, down) / s.motion.frame_time_s, 0.1) << "mean speed of planted feet, m/s";
+}
+
+// Copied runs: inside a run the output's poses are the exemplar's own frames (matched at the
+// exemplar's rate, so nothing is resampled), runs are longer than a patch, and the seams are few.
+TEST(Synthesis, CopiedRunsAreTheExemplarsOwnFrames) {
+  const motion::Motion walk = gait("dog", "walk", 4);
+  synth::SynthesisOptions o;
+  o.seconds = 10, o.copy_runs = true, o.fps = 0;
+  const synth::Synthesis s = synth::synthesize({walk}, o);
+  ASSERT_EQ(static_cast<int>(s.source_frame.size()), s.motion.frame_count());
+  EXPECT_GT(s.summary.seams, 0);
+  EXPECT_LT(s.summary.seams, s.motion.frame_count() / o.patch_frames) << "runs longer than a patch";
+  // Frames a blend's width from any seam: the exemplar frame, to the rounding of 6D floats.
+  const int ramp = static_cast<int>(std::lround(o.seam_blend_s * walk.fps()));
+  double worst = 0;
+  int checked = 0;
+  for (int t = ramp; t + ramp < s.motion.frame_count(); ++t) {
+    bool inside = true;
+    for (int u = t - ramp; u < t + ramp && inside; ++u)
+      inside = s.source_frame[u + 1].first == s.source_frame[u].first && s.source_frame[u + 1].second == s.source_frame[u].second + 1;
+    if (!inside) continue;
+    const auto [clip, frame] = s.source_frame[t];
+    for (int j = 1; j < walk.joint_count(); ++j) worst = std::max(worst, motion::angle_between(s.motion.rotation(t, j), walk.rotation(frame, j)));
+    ++checked;
+  }
+  EXPECT_GT(checked, s.motion.frame_count() / 3);
+  EXPECT_LT(worst, 1e-3);
+  // It walks on at the exemplar's pace, each run in its own heading.
+  const double ex_speed = (walk.root_position(walk.frame_count() - 1) - walk.root_position(0)).norm() / walk.duration_s();
+  const double speed = (s.motion.root_position(s.motion.frame_count() - 1) - s.motion.root_position(0)).norm() / s.motion.duration_s();
+  EXPECT_NEAR(speed / ex_speed, 1.0, 0.15);
 }
 
 // GANimator's measures: an exemplar against itself is covered and copies itself; a pose it never
