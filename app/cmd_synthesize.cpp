@@ -44,11 +44,11 @@ Runner add_synthesize_command(CLI::App& app) {
   cmd->add_option("--threads", o->options.threads, "Threads (0: every core)")->capture_default_str();
   cmd->add_option("--keep-root-path", o->root_path, "Follow this clip's root path (x, z; any skeleton): the output is as long "
                                                   "as it and faces where it goes; --seconds and --loop do not apply");
-  cmd->add_flag("--copy-runs", o->options.copy_runs,
-                "Copy the runs of exemplar frames the matches point at, cross-faded at their seams, instead of each frame the mean "
-                "of the patches over it (GenMM's vote): feet stay planted, but a still stretch replays a few frames");
-  cmd->add_option("--seam-cost", o->options.seam_cost, "What a seam between exemplar runs costs, in median nearest-patch "
-                                                      "distances: higher, longer runs (with --copy-runs)")->capture_default_str();
+  cmd->add_flag("--vote", [o](int64_t) { o->options.copy_runs = false; },
+                "Each frame the mean of the patches over it (GenMM's vote) instead of the runs of exemplar frames the matches "
+                "point at, copied and cross-faded at their seams (the default: planted feet stay planted)");
+  cmd->add_option("--seam-cost", o->options.seam_cost, "What a seam between runs of exemplar patches costs each match, in median "
+                                                      "nearest distances: higher, longer runs; 0: each patch its nearest (GenMM)")->capture_default_str();
   cmd->add_flag("--no-lock", o->no_lock, "Leave the feet as the patches put them (no foot locking)");
   cmd->add_option("-o,--output", o->output, "Output BVH (meters, Y-up)")->required();
   o->frame.add_to(*cmd);

@@ -122,6 +122,9 @@ transfer::RetargetResult retarget_examples(const motion::Motion& source, const t
   const std::shared_ptr<const std::vector<motion::Motion>> examples = target_examples(target, options.examples);
   SynthesisOptions so;  // no seed: a guided synthesis starts from its guide, not from random pieces
   so.threads = options.threads;
+  // Each patch its nearest and each frame the mean of its patches, as eval-retarget measured this
+  // method; coherent matching and copied runs are not measured on retargets yet.
+  so.seam_cost = 0, so.copy_runs = false;
   const Synthesis s = synthesize_guided(*examples, guide.motion, so);
   transfer::RetargetResult out;
   out.motion = motion::resample(s.motion, guide.motion.fps());

@@ -165,9 +165,8 @@ Eigen::MatrixXf patch_distances(const Features& q, const Features& k, float alph
   return d;
 }
 
-// For each query row, the key of least patch_distances().
-std::vector<int> nearest_keys(const Features& q, const Features& k, float alpha, int threads) {
-  const Eigen::MatrixXf d = patch_distances(q, k, alpha, threads);
+// For each query (row of `d`), the key of least distance.
+std::vector<int> nearest_of(const Eigen::MatrixXf& d) {
   std::vector<int> nn(d.rows());
   for (Eigen::Index i = 0; i < d.rows(); ++i) {
     Eigen::Index j = 0;
@@ -178,10 +177,14 @@ std::vector<int> nearest_keys(const Features& q, const Features& k, float alpha,
 }
 
 // For each query patch (one per output frame start), a key chosen so that the keys run on in
-// step (query t + 1 takes key + 1 of the same clip) unless a seam pays for itself: the path of
-// least summed patch_distances() plus `seam_cost` times the median nearest distance per seam
-// (Viterbi over every key, the jump to the best previous state in one pass).
-std::vector<int> coherent_keys(const Eigen::MatrixXf& d, const std::vector<std::pair<int, int>>& key_origin, double seam_cost) {
+// step (query t + 1 takes key + 1 of the same clip), or stand on a `still` key (one whose patch
+// barely differs from the next: a held pose may be held as long as the matches ask), unless a seam
+// pays for itself: the path of least summed distances `d` plus `seam_cost` times the median nearest
+// distance per seam (Viterbi over every key, the jump to the best previous state in one pass).
+// With `wrap` (a loop) the path runs on from its last query into its first: a second pass starts
+// from the first pass's first key and pays for the step from its last key back to it.
+std::vector<int> coherent_keys(const Eigen::MatrixXf& d, const std::vector<std::pair<int, int>>& key_origin, const std::vector<char>& still,
+                               double seam_cost, bool wrap) {
   const Eigen::Index T = d.rows(), M = d.cols();
   Eigen::VectorXf nearest = d.rowwise().minCoeff();
   std::vector<float> sorted(nearest.data(), nearest.data() + T);
@@ -190,28 +193,66 @@ std::vector<int> coherent_keys(const Eigen::MatrixXf& d, const std::vector<std::
   std::vector<char> follows(M, 0);  // key j is key j − 1 a frame on
   for (Eigen::Index j = 1; j < M; ++j)
     follows[j] = key_origin[j].first == key_origin[j - 1].first && key_origin[j].second == key_origin[j - 1].second + 1;
-  std::vector<uint8_t> continued(static_cast<size_t>(T * M), 0);
+  enum : uint8_t { kJump, kRunOn, kHold };
+  std::vector<uint8_t> how(static_cast<size_t>(T * M), kJump);
   std::vector<int> best_before(T, 0);  // at each query, the best state of the query before
-  Eigen::VectorXf acc = d.row(0).transpose(), next(M);
-  for (Eigen::Index t = 1; t < T; ++t) {
-    Eigen::Index b = 0;
-    const float jump = acc.minCoeff(&b) + seam;
-    best_before[t] = static_cast<int>(b);
-    for (Eigen::Index j = 0; j < M; ++j) {
-      const bool run_on = follows[j] && acc[j - 1] <= jump;
-      continued[static_cast<size_t>(t * M + j)] = run_on;
-      next[j] = d(t, j) + (run_on ? acc[j - 1] : jump);
+  auto pass = [&](int first_key) {
+    Eigen::VectorXf acc = d.row(0).transpose(), next(M);
+    if (first_key >= 0) {
+      acc.setConstant(std::numeric_limits<float>::infinity());
+      acc[first_key] = d(0, first_key);
     }
-    std::swap(acc, next);
-  }
-  std::vector<int> keys(T);
-  Eigen::Index j = 0;
-  acc.minCoeff(&j);
-  for (Eigen::Index t = T - 1; t >= 0; --t) {
-    keys[t] = static_cast<int>(j);
-    if (t > 0) j = continued[static_cast<size_t>(t * M + j)] ? j - 1 : best_before[t];
-  }
-  return keys;
+    for (Eigen::Index t = 1; t < T; ++t) {
+      Eigen::Index b = 0;
+      const float jump = acc.minCoeff(&b) + seam;
+      best_before[t] = static_cast<int>(b);
+      for (Eigen::Index j = 0; j < M; ++j) {
+        float from = jump;
+        uint8_t way = kJump;
+        if (follows[j] && acc[j - 1] <= from) from = acc[j - 1], way = kRunOn;
+        if (still[j] && acc[j] < from) from = acc[j], way = kHold;
+        how[static_cast<size_t>(t * M + j)] = way;
+        next[j] = d(t, j) + from;
+      }
+      std::swap(acc, next);
+    }
+    if (first_key >= 0) {  // what the step back round to the first key costs
+      for (Eigen::Index j = 0; j < M; ++j) {
+        const bool in_step = (j + 1 == first_key && follows[first_key]) || (j == first_key && still[j]);
+        acc[j] += in_step ? 0.0f : seam;
+      }
+    }
+    std::vector<int> keys(T);
+    Eigen::Index j = 0;
+    acc.minCoeff(&j);
+    for (Eigen::Index t = T - 1; t >= 0; --t) {
+      keys[t] = static_cast<int>(j);
+      if (t == 0) break;
+      const uint8_t way = how[static_cast<size_t>(t * M + j)];
+      j = way == kRunOn ? j - 1 : way == kHold ? j : best_before[t];
+    }
+    return keys;
+  };
+  const std::vector<int> keys = pass(-1);
+  return wrap ? pass(keys[0]) : keys;
+}
+
+// Keys whose patch barely differs from the next one's (the same clip a frame on): under a
+// hundredth of the median such step. A still pose, which a copied run may hold.
+std::vector<char> still_keys(const Features& keys, const std::vector<std::pair<int, int>>& key_origin) {
+  const Eigen::Index M = keys.rows();
+  std::vector<float> step(M, -1);
+  for (Eigen::Index j = 0; j + 1 < M; ++j)
+    if (key_origin[j + 1].first == key_origin[j].first) step[j] = (keys.row(j + 1) - keys.row(j)).squaredNorm();
+  std::vector<float> steps;
+  for (float v : step)
+    if (v >= 0) steps.push_back(v);
+  std::vector<char> still(M, 0);
+  if (steps.empty()) return still;
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const float median = steps[steps.size() / 2];
+  for (Eigen::Index j = 0; j < M; ++j) still[j] = step[j] >= 0 && step[j] < 0.01f * median;
+  return still;
 }
 
 // The first `dims` principal directions of `keys`' rows (D × dims, orthonormal) and their mean.
@@ -287,9 +328,9 @@ Features vote(const Features& keys, const std::vector<int>& nn, int frames, int 
 // planted foot stays put, where a mean of patches from different steps slides.
 Features copy_runs(const std::vector<Features>& ex, const std::vector<std::pair<int, int>>& source, int ramp, bool wrap) {
   const int F = static_cast<int>(source.size());
-  auto follows = [&](int t) {  // frame t continues frame t − 1's run
+  auto follows = [&](int t) {  // frame t continues frame t − 1's run (a frame on, or held)
     const int u = wrap ? (t + F - 1) % F : t - 1;
-    return u >= 0 && source[t].first == source[u].first && source[t].second == source[u].second + 1;
+    return u >= 0 && source[t].first == source[u].first && (source[t].second == source[u].second + 1 || source[t].second == source[u].second);
   };
   std::vector<int> starts;  // with `wrap`, the last run runs on round the end into the first
   for (int t = 0; t < F; ++t)
@@ -301,8 +342,12 @@ Features copy_runs(const std::vector<Features>& ex, const std::vector<std::pair<
   const int runs = static_cast<int>(starts.size());
   for (int r = 0; r < runs; ++r) {
     const int a = starts[r], b = r + 1 < runs ? starts[r + 1] : (wrap ? starts[0] + F : F);  // [a, b)
-    const auto [clip, from] = source[a];
-    const int L = static_cast<int>(ex[clip].rows());
+    const int clip = source[a].first, L = static_cast<int>(ex[clip].rows());
+    // Inside the run its own frames; past its ends, run on from them.
+    auto frame_at = [&](int u) {
+      const int f = u < a ? source[a].second + (u - a) : u >= b ? source[(b - 1) % F].second + (u - b + 1) : source[u % F].second;
+      return std::clamp(f, 0, L - 1);
+    };
     const bool fade_in = wrap || a > 0, fade_out = wrap || b < F;
     for (int u = a - (fade_in ? ramp : 0); u < b + (fade_out ? ramp : 0); ++u) {
       // A smooth step up over the ramp frames either side of the seam before a, down over b's.
@@ -310,7 +355,7 @@ Features copy_runs(const std::vector<Features>& ex, const std::vector<std::pair<
                        (fade_out ? 1.0 - rise((u - b + ramp + 0.5) / (2.0 * ramp)) : 1.0);
       const int t = wrap ? ((u % F) + F) % F : u;
       if (w <= 0 || t < 0 || t >= F) continue;
-      out.row(t) += static_cast<float>(w) * ex[clip].row(std::clamp(from + (u - a), 0, L - 1));
+      out.row(t) += static_cast<float>(w) * ex[clip].row(frame_at(u));
       weight_sum[t] += static_cast<float>(w);
     }
   }
@@ -381,13 +426,38 @@ struct Guide {
   GuideOptions options;
 };
 
-Synthesis run_synthesis(const std::vector<motion::Motion>& given, const SynthesisOptions& o, const Guide& guide) {
+// 1 when `m` opens on a pose it leaves at once (a capture's reference pose: CMU's BVH conversions
+// open on a T-pose for one frame, then the take), else 0: its first step turns some joint over
+// 0.2 rad and four times the clip's 95th-percentile step. Copied, that frame flashes by wherever
+// a run starts at the clip's start.
+int reference_frames(const motion::Motion& m) {
+  const int F = m.frame_count();
+  if (F < 4) return 0;
+  auto step = [&](int f) {
+    double most = 0;
+    for (int j = 1; j < m.joint_count(); ++j) most = std::max(most, motion::angle_between(m.rotation(f, j), m.rotation(f + 1, j)));
+    return most;
+  };
+  std::vector<double> rest;
+  for (int f = 1; f + 1 < F; ++f) rest.push_back(step(f));
+  std::nth_element(rest.begin(), rest.begin() + rest.size() * 95 / 100, rest.end());
+  const double first = step(0);
+  return first > 0.2 && first > 4 * rest[rest.size() * 95 / 100] ? 1 : 0;
+}
+
+Synthesis run_synthesis(const std::vector<motion::Motion>& input, const SynthesisOptions& o, const Guide& guide) {
   std::string why;
   if (!o.Validate(&why)) throw motion::Error(why);
   const bool guided = guide.motion != nullptr;
   const int p = o.patch_frames;
-  if (given.empty()) throw motion::Error("synthesize: give at least one exemplar");
-  check_exemplars(given, 2);  // one skeleton, one rate; their length is checked at the matching rate
+  if (input.empty()) throw motion::Error("synthesize: give at least one exemplar");
+  check_exemplars(input, 2);  // one skeleton, one rate; their length is checked at the matching rate
+  std::vector<motion::Motion> given;  // without their reference poses
+  std::vector<int> lead;
+  for (const motion::Motion& m : input) {
+    lead.push_back(reference_frames(m));
+    given.push_back(lead.back() > 0 ? motion::crop(m, lead.back(), m.frame_count()) : m);
+  }
   const double rate = given[0].fps();
   const bool resampled = o.fps > 0 && rate > 1.25 * o.fps;
   std::vector<motion::Motion> resampled_exemplars;
@@ -406,6 +476,7 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
   const int wanted = guided ? static_cast<int>(std::ceil((guide.motion->frame_count() - 1) * guide.motion->frame_time_s * rate - 1e-9)) + 1
                             : std::max(2, static_cast<int>(std::lround(seconds * rate)));
   const int frames = guided ? guide_motion.frame_count()
+                   : resampled && o.loop ? std::max(2 * p, static_cast<int>(std::lround(seconds / first.frame_time_s)))  // the period
                    : resampled ? std::max(2 * p, static_cast<int>(std::ceil(seconds / first.frame_time_s)) + 1) : std::max(2 * p, wanted);
   if (frames < 2 * p) throw motion::Error("synthesize: the guide is " + std::to_string(frames) + " frames at the matching rate, shorter than two patches");
   const int threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -513,6 +584,7 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
     const bool reduce = o.pca_dims > 0 && o.pca_dims < keys.cols() && o.pca_dims < keys.rows();
     const Basis basis = reduce ? principal_axes(keys, o.pca_dims) : Basis{};
     const Features reduced_keys = reduce ? project_patches(ex_level, p, false, basis, threads) : Features();
+    const std::vector<char> still = o.seam_cost > 0 ? still_keys(reduce ? reduced_keys : keys, key_origin) : std::vector<char>();
     for (int it = 0; it < o.iterations; ++it) {
       for (int c : held) syn.col(c) = guide_level.col(c);
       if (guided && it == 0 && level == levels - 1) {
@@ -527,17 +599,14 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
         };
         std::vector<Features> ex_held;
         for (const Features& e : ex_level) ex_held.push_back(held_of(e));
-        nn = nearest_keys(patches({held_of(syn)}, p, o.loop), patches(ex_held, p, false), alpha, threads);
+        nn = nearest_of(patch_distances(patches({held_of(syn)}, p, o.loop), patches(ex_held, p, false), alpha, threads));
         syn = vote(keys, nn, L, p, C, o.loop);
         continue;
       }
       const Features queries = reduce ? project_patches({syn}, p, o.loop, basis, threads) : patches({syn}, p, o.loop);
-      const Features& against = reduce ? reduced_keys : keys;
-      if (o.copy_runs && level == 0 && it == o.iterations - 1) {
-        nn = coherent_keys(patch_distances(queries, against, alpha, threads), key_origin, o.seam_cost);
-        break;  // the output is copied from these runs below, not voted
-      }
-      nn = nearest_keys(queries, against, alpha, threads);
+      const Eigen::MatrixXf d = patch_distances(queries, reduce ? reduced_keys : keys, alpha, threads);
+      nn = o.seam_cost > 0 ? coherent_keys(d, key_origin, still, o.seam_cost, o.loop) : nearest_of(d);
+      if (o.copy_runs && level == 0 && it == o.iterations - 1) break;  // the output is copied from these runs below, not voted
       syn = vote(keys, nn, L, p, C, o.loop);
     }
   }
@@ -612,7 +681,9 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
   }
   out.source_frame = sources;
   if (o.copy_runs)
-    for (int t = 1; t < frames; ++t) out.summary.seams += !(sources[t].first == sources[t - 1].first && sources[t].second == sources[t - 1].second + 1);
+    for (int t = 1; t < frames; ++t)
+      out.summary.seams += !(sources[t].first == sources[t - 1].first && sources[t].second - sources[t - 1].second >= 0 &&
+                             sources[t].second - sources[t - 1].second <= 1);
   std::vector<std::vector<char>> used;
   for (const motion::Motion& e : exemplars) used.emplace_back(e.frame_count(), 0);
   int covered = 0;
@@ -626,6 +697,13 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
   out.summary.coverage = static_cast<double>(covered) / total;
   if (resampled) {  // back to the exemplars' rate; which frame each came from, by time
     const double ratio = rate / m.fps();
+    if (o.loop) {  // the period ends where it starts again: frame 0 once more, a step on, to resample up to it
+      const int F = m.frame_count();
+      const motion::Vec3 step = m.root_position(F - 1) - m.root_position(F - 2);
+      for (int j = 0; j < J; ++j) m.rotations.push_back(m.rotation(0, j));
+      m.translations.push_back({m.root_position(F - 1).x() + step.x(), m.translation(0, 0).y(), m.root_position(F - 1).z() + step.z()});
+      for (int j = 1; j < J; ++j) m.translations.push_back(m.translation(0, j));
+    }
     m = motion::resample(m, rate);
     if (m.frame_count() > wanted) m = motion::crop(m, 0, wanted);
     std::vector<std::pair<int, int>> at_rate(m.frame_count());
@@ -649,10 +727,11 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& given, const Synthesi
       for (int t = 0; t < wanted; ++t) contact[k * wanted + t] = out.contact[k * F + t];
     out.contact = std::move(contact);
   }
+  for (auto& [clip, frame] : out.source_frame) frame += lead[clip];  // in the exemplars as given
   out.summary.frames = m.frame_count();
   out.summary.levels = levels;
   out.summary.exemplar_frames = 0;
-  for (const motion::Motion& e : given) out.summary.exemplar_frames += e.frame_count();
+  for (const motion::Motion& e : input) out.summary.exemplar_frames += e.frame_count();
   out.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

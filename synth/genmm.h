@@ -27,17 +27,19 @@ struct SynthesisOptions {
   // Patches are compared in their first this many principal components (of the exemplar's patches
   // at each level; 0: in full). 64 kept the matches and cut the distance products fourfold.
   int pca_dims = 64;
+  // Coherent matching: every match a path through the keys (Viterbi) that pays this many median
+  // nearest distances a seam, so that a run of exemplar patches goes on in step (or holds a still
+  // pose) where the nearest patches would jump. 0: each patch its nearest (GenMM as published),
+  // whose bidirectional distance does not penalise reusing an exact match, so that the output
+  // could settle on one patch: a statue gliding along at the clip's speed (CMU 07_04: 67 % of it).
+  double seam_cost = 30;
   // The output made of the runs of exemplar frames the finest matches point at, laid end to end
   // in their travel heading and cross-faded over seam_blend_s either side of each seam, instead
-  // of each frame the mean of the patches over it (GenMM's vote). Within a run legs, root and
-  // contacts are one exemplar's, so planted feet stay planted where the mean of patches from
-  // different steps slides; but where the matches sit on one still patch (GenMM on a clip that
-  // starts standing) the runs replay its few frames over and over. Off by default (bench/README).
-  bool copy_runs = false;
+  // of each frame the mean of the patches over it (GenMM's vote, `false`): within a run legs, root
+  // and contacts are one exemplar's, so planted feet stay planted where a mean of patches from
+  // different steps slides (bench/README: 8 of 8 outputs graded no worse than their exemplar, 7 voted).
+  bool copy_runs = true;
   double seam_blend_s = 0.1;
-  // The finest matches, for copy_runs, as a path (Viterbi) that pays this many median nearest
-  // distances a seam: patches a little worse that run on in step beat the nearest, which jump.
-  double seam_cost = 100;
   bool loop = false;            // the output's end runs on into its start
   int threads = 0;              // for the distance products (0: the hardware's)
   bool Validate(std::string* why) const;

@@ -2,14 +2,17 @@
 // motion for the same seed, other motion for another, loops that close, and exemplars refused by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "models/creature.h"
 #include "models/gait.h"
+#include "motion/bvh.h"
 #include "motion/contacts.h"
 #include "motion/edit.h"
 #include "motion/fk.h"
 #include "motion/error.h"
+#include "motion/normalise.h"
 #include "motion/roles.h"
 #include "synth/feet.h"
 #include "synth/genmm.h"
@@ -111,19 +114,29 @@ TEST(Synthesis, TheSameSeedTheSameMotionAnotherSeedAnother) {
   EXPECT_GT(other, 0.05);
 }
 
+// The step from a loop's last frame to its first is one like any other (under the 95th percentile
+// of its frame-to-frame steps): matched at 30 fps, resampled back to the exemplar's 60, the period
+// must be whole frames at both rates (it was a frame longer, and the step across twice the others).
 TEST(Synthesis, ALoopEndsWhereItStarts) {
   const motion::Motion walk = gait("human", "walk", 4);
   synth::SynthesisOptions o;
   o.seconds = 5;
   o.loop = true;
-  const motion::Motion m = synth::synthesize({walk}, o).motion;
-  const int last = m.frame_count() - 1;
-  double step_across = 0, typical = 0;
-  for (int j = 1; j < m.joint_count(); ++j) {
-    step_across = std::max(step_across, motion::angle_between(m.rotation(last, j), m.rotation(0, j)));
-    typical = std::max(typical, motion::angle_between(m.rotation(last / 2, j), m.rotation(last / 2 + 1, j)));
+  for (uint64_t seed : {1, 2, 3}) {
+    o.seed = seed;
+    const motion::Motion m = synth::synthesize({walk}, o).motion;
+    EXPECT_EQ(m.frame_count(), 300);
+    auto step = [&](int a, int b) {
+      double most = 0;
+      for (int j = 1; j < m.joint_count(); ++j) most = std::max(most, motion::angle_between(m.rotation(a, j), m.rotation(b, j)));
+      return most;
+    };
+    std::vector<double> steps;
+    for (int f = 0; f + 1 < m.frame_count(); ++f) steps.push_back(step(f, f + 1));
+    std::sort(steps.begin(), steps.end());
+    const double across = step(m.frame_count() - 1, 0), p95 = steps[steps.size() * 95 / 100];
+    EXPECT_LT(across, p95 + 0.01) << "seed " << seed << ": the seam is no bigger a step than the others";
   }
-  EXPECT_LT(step_across, 3 * typical + 0.02) << "the seam is no bigger a step than any other";
 }
 
 TEST(Synthesis, SeveralExemplarsAndLockedFeet) {
@@ -190,6 +203,35 @@ TEST(Synthesis, CopiedRunsAreTheExemplarsOwnFrames) {
   const double ex_speed = (walk.root_position(walk.frame_count() - 1) - walk.root_position(0)).norm() / walk.duration_s();
   const double speed = (s.motion.root_position(s.motion.frame_count() - 1) - s.motion.root_position(0)).norm() / s.motion.duration_s();
   EXPECT_NEAR(speed / ex_speed, 1.0, 0.15);
+}
+
+// The share of quarter-seconds over which no joint turns by half a degree: a still pose.
+double frozen_share(const motion::Motion& m) {
+  const int n = std::max(1, static_cast<int>(std::lround(0.25 * m.fps())));
+  int frozen = 0, windows = 0;
+  for (int f = 0; f + n < m.frame_count(); f += n, ++windows) {
+    double most = 0;
+    for (int j = 1; j < m.joint_count(); ++j) most = std::max(most, motion::angle_between(m.rotation(f, j), m.rotation(f + n, j)));
+    frozen += most < 0.5 * motion::kDegToRad;
+  }
+  return windows > 0 ? static_cast<double>(frozen) / windows : 0;
+}
+
+// Real walks that never stand still make motion that never stands still. Each patch its nearest
+// (GenMM's matching) settled on one patch: CMU 07_04 became a statue gliding on at the walk's
+// speed for 67 % of its 16 s, 09_12's first 500 frames (a run) 55 % (how much changes with the
+// length and the seed: bench/README); coherent matching keeps stepping.
+TEST(Synthesis, RealWalksDoNotFreezeIntoAGlidingStatue) {
+  REQUIRE_SHARED_DATA();
+  for (const std::string file : {"cmu-cgspeed-mb/07_04.bvh", "cmu-cgspeed-mb/09_12.bvh"}) {
+    motion::Motion clip = motion::normalise(motion::read_bvh(test::shared_file(file)));
+    clip = motion::crop(clip, 0, std::min(clip.frame_count(), 500));  // 09_12's first 500 frames, as bench/README times it
+    ASSERT_LT(frozen_share(clip), 0.02) << file << ": the exemplar itself never stands still";
+    synth::SynthesisOptions o;
+    o.seconds = 16;
+    const synth::Synthesis s = synth::synthesize({clip}, o);
+    EXPECT_LT(frozen_share(s.motion), 0.05) << file;
+  }
 }
 
 // GANimator's measures: an exemplar against itself is covered and copies itself; a pose it never
