@@ -1,6 +1,6 @@
 # Example-based synthesis (GenMM-style patch matching) and the examples retargeting method: Eigen
 # only, no training, no libtorch.
-add_library(puppetry_synth examples.cpp feet.cpp genmm.cpp quality.cpp)
+add_library(puppetry_synth examples.cpp feet.cpp genmm.cpp patches.cpp quality.cpp)
 add_library(puppetry::synth ALIAS puppetry_synth)
 set_target_properties(puppetry_synth PROPERTIES EXPORT_NAME synth OUTPUT_NAME puppetry_synth)
 target_include_directories(puppetry_synth PUBLIC
