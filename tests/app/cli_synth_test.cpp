@@ -32,9 +32,9 @@ TEST(CliSynthesize, ABuiltinGaitTheSameTwice) {
   fs::remove(a), fs::remove(b);
 }
 
-// A long real exemplar (MANN's D1_001, 25 s), more of it made: no metric fails that passes on the
-// exemplar. (The issue asks for verdicts no worse; they come out a grade worse, a warning where the
-// exemplar passes: bench/README.md, "Synthesis".)
+// A long real exemplar (MANN's D1_001, 25 s), more of it made: a verdict no worse than the
+// exemplar's (it passes; the voted output of GenMM warned on skating), and no metric fails that
+// passes on the exemplar.
 TEST(CliSynthesize, RealMocapFailsNothingItsExemplarPasses) {
   REQUIRE_SHARED_DATA();
   const std::string ex = puppetry::test::shared_file("mann-dog/bvh/D1_001_KAN01_001.bvh"), out = tmp("syn_mann.bvh");
@@ -45,6 +45,13 @@ TEST(CliSynthesize, RealMocapFailsNothingItsExemplarPasses) {
   const Result b = run("validate " + out + " --canonical --no-sim --no-sheet -o " + dir_out);
   ASSERT_EQ(a.status, 0) << a.err;
   ASSERT_EQ(b.status, 0) << b.err;
+  // The first line: the clip and its verdict.
+  auto rank = [](const std::string& out) {
+    const std::string first = out.substr(0, out.find('\n'));
+    return first.find("fail") != std::string::npos ? 2 : first.find("warn") != std::string::npos ? 1 : first.find("pass") != std::string::npos ? 0 : 3;
+  };
+  ASSERT_LT(rank(a.out), 3) << a.out;
+  EXPECT_LE(rank(b.out), rank(a.out)) << "the exemplar:\n" << a.out << "the synthesis:\n" << b.out;
   // The summary line lists the metrics that do not pass: "  id=value (fail)".
   for (size_t at = b.out.find("(fail)"); at != std::string::npos; at = b.out.find("(fail)", at + 1)) {
     const size_t start = b.out.rfind("  ", at) + 2;
@@ -101,6 +108,7 @@ TEST(CliSynthesize, BadInputIsNamed) {
       {"synthesize builtin:dog-walk builtin:human-walk -o " + out, "builtin:human-walk: another skeleton"},
       {"synthesize builtin:dog-walk --seconds 0 -o " + out, "--seconds"},
       {"synthesize builtin:dog-walk --patch 4 -o " + out, "--patch"},
+      {"synthesize builtin:dog-walk --seam-cost -1 -o " + out, "--seam-cost"},
       {"synthesize " + puppetry::test::fixture("malformed/missing_brace.bvh") + " -o " + out, "missing_brace.bvh"},
       {"synthesize builtin:dog-walk --keep-root-path " + puppetry::test::fixture("malformed/missing_brace.bvh") + " -o " + out,
        "--keep-root-path " + puppetry::test::fixture("malformed/missing_brace.bvh")},
