@@ -37,6 +37,34 @@ std::vector<int> still_soles(const motion::Motion& exemplar, const motion::Roles
   return soles;
 }
 
+namespace {
+
+// A stance may not outlast the leg: where a held foot's own path has moved a third of the leg from
+// where it touched down (a short run replayed over and over while the root creeps on and the carried
+// contact stays down), the foot lifts for a frame and is set down again where it is. Held, its
+// goal had drifted 0.9 m from the leg over 8 s (MANN D1_001, the IK missing by 7 cm on average).
+void split_overlong_stances(transfer::FootGoals& g, double limit_m) {
+  for (int k = 0; k < static_cast<int>(g.feet.size()); ++k) {
+    for (int f = 0; f < g.frames;) {
+      if (!g.down(k, f)) {
+        ++f;
+        continue;
+      }
+      const motion::Vec3 touchdown = g.at(f, k);
+      for (; f < g.frames && g.down(k, f); ++f) {
+        const motion::Vec3 d = g.at(f, k) - touchdown;
+        if (std::hypot(d.x(), d.z()) > limit_m) {
+          g.contact[static_cast<size_t>(k) * g.frames + f] = 0;
+          ++f;
+          break;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
 motion::IkSummary lock_feet(motion::Motion& m, const motion::Motion& exemplar, const std::vector<uint8_t>& contact, int threads) {
   const motion::Roles roles = motion::detect_roles(exemplar);
   if (roles.feet().empty()) return {};
@@ -63,6 +91,7 @@ motion::IkSummary lock_feet(motion::Motion& m, const transfer::Body& body, const
       for (size_t f = 0; f < F; ++f) goals.contact[k * F + f] = (goals.contact[k * F + f] || !veto) && contact[r * F + f];
     }
   }
+  split_overlong_stances(goals, body.leg_length_m / 3);
   transfer::lock_stances(goals, release);
   transfer::ReachOptions reach;
   reach.threads = threads;

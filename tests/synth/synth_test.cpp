@@ -234,6 +234,21 @@ TEST(Synthesis, RealWalksDoNotFreezeIntoAGlidingStatue) {
   }
 }
 
+// A stance may not outlast the leg. Copied runs of MANN D1_001's slow creep, replayed while the root
+// crept on, kept one paw's carried contact down for 8 s; held there, its goal drifted 0.9 m from the
+// leg and the IK missed by 7 cm on average. Now the paw is set down again where it is.
+TEST(Synthesis, AHeldFootIsSetDownAgainBeforeItsLegCannotReach) {
+  REQUIRE_SHARED_DATA();
+  const motion::Motion clip = motion::normalise(motion::read_bvh(test::shared_file("mann-dog/bvh/D1_001_KAN01_001.bvh")));
+  synth::SynthesisOptions o;
+  o.seconds = 30;
+  synth::Synthesis s = synth::synthesize({clip}, o);
+  const motion::IkSummary ik = synth::lock_feet(s.motion, clip, s.contact, 2);
+  EXPECT_GT(ik.frames, 0);
+  EXPECT_LT(ik.mean_miss_m, 0.01);
+  EXPECT_LT(ik.max_miss_m, 0.2);
+}
+
 // GANimator's measures: an exemplar against itself is covered and copies itself; a pose it never
 // holds (every joint bent a radian) covers nothing; a synthesis covers it all and is more diverse
 // than a copy, less than the rest pose (which the threshold, GANimator's 2.0, still counts as covering
