@@ -50,18 +50,25 @@ std::vector<double> heading_yaw_rad(const motion::Motion& m) {
   return yaw;
 }
 
+// Each element the mean of those within `half` of it (a std::vector or an Eigen vector).
+template <typename Vector>
+Vector moving_mean(const Vector& v, int half) {
+  using T = typename Vector::value_type;
+  const int F = static_cast<int>(v.size());
+  std::vector<T> sums(F + 1, T(0));
+  for (int f = 0; f < F; ++f) sums[f + 1] = sums[f] + v[f];
+  Vector out = v;
+  for (int f = 0; f < F; ++f) {
+    const int a = std::max(0, f - half), b = std::min(F, f + half + 1);
+    out[f] = (sums[b] - sums[a]) / static_cast<T>(b - a);
+  }
+  return out;
+}
+
 // The heading copied runs are laid by: the root's twist averaged over a second (a stride), so
 // that a seam between two phases of a stride's sway does not turn the rest of the output by it.
 std::vector<double> travel_heading_yaw_rad(const motion::Motion& m) {
-  const std::vector<double> yaw = heading_yaw_rad(m);
-  const int F = m.frame_count(), half = std::max(1, static_cast<int>(std::lround(0.5 * m.fps())));
-  std::vector<double> sums(F + 1, 0.0), out(F);
-  for (int f = 0; f < F; ++f) sums[f + 1] = sums[f] + yaw[f];
-  for (int f = 0; f < F; ++f) {
-    const int a = std::max(0, f - half), b = std::min(F, f + half + 1);
-    out[f] = (sums[b] - sums[a]) / (b - a);
-  }
-  return out;
+  return moving_mean(heading_yaw_rad(m), std::max(1, static_cast<int>(std::lround(0.5 * m.fps()))));
 }
 
 motion::Quat yaw_turn(double yaw_rad) { return {std::cos(yaw_rad / 2), 0, std::sin(yaw_rad / 2), 0}; }
@@ -73,15 +80,14 @@ motion::Quat yaw_turn(double yaw_rad) { return {std::cos(yaw_rad / 2), 0, std::s
 // the exemplar's own path exactly, in its travel heading.
 Features features_of(const motion::Motion& m, bool heading_local = false, bool for_runs = false) {
   const int F = m.frame_count(), J = m.joint_count();
-  const bool forward = for_runs;
   Features x(F, kRootChannels + 6 * J + (heading_local ? 1 : 0));
   const std::vector<double> yaw = !heading_local ? std::vector<double>(F, 0.0) : for_runs ? travel_heading_yaw_rad(m) : heading_yaw_rad(m);
   for (int f = 0; f < F; ++f) {
     const motion::Vec3& p = m.root_position(f);
-    const int after = forward ? std::max(1, std::min(f + 1, F - 1)) : std::min(f + 1, F - 1);
-    const int before = forward ? after - 1 : std::max(f - 1, 0);
+    const int after = for_runs ? std::max(1, std::min(f + 1, F - 1)) : std::min(f + 1, F - 1);
+    const int before = for_runs ? after - 1 : std::max(f - 1, 0);
     const double span = std::max(1, after - before);
-    const motion::Quat unturn = yaw_turn(-yaw[forward ? before : f]);
+    const motion::Quat unturn = yaw_turn(-yaw[for_runs ? before : f]);
     const motion::Vec3 v = motion::rotate(unturn, (m.root_position(after) - m.root_position(before)) / span);
     x(f, 0) = static_cast<float>(v.x());
     x(f, 1) = static_cast<float>(p.y());
@@ -125,17 +131,7 @@ void check_exemplars(const std::vector<motion::Motion>& ex, int p) {
 
 // Each of `columns` of `x` replaced by its mean over the frames within `half` of each frame.
 void smooth_columns(Features& x, const std::vector<int>& columns, int half) {
-  const Eigen::Index F = x.rows();
-  for (int c : columns) {
-    const Eigen::VectorXf v = x.col(c);
-    Eigen::VectorXf sums(F + 1);
-    sums[0] = 0;
-    for (Eigen::Index f = 0; f < F; ++f) sums[f + 1] = sums[f] + v[f];
-    for (Eigen::Index f = 0; f < F; ++f) {
-      const Eigen::Index a = std::max<Eigen::Index>(0, f - half), b = std::min<Eigen::Index>(F, f + half + 1);
-      x(f, c) = (sums[b] - sums[a]) / static_cast<float>(b - a);
-    }
-  }
+  for (int c : columns) x.col(c) = moving_mean(Eigen::VectorXf(x.col(c)), half);
 }
 
 // `guide` at `fps`, run on a moment past its end (its last pose, its root at its last velocity)
@@ -158,25 +154,6 @@ struct Guide {
   GuideOptions options;
 };
 
-// 1 when `m` opens on a pose it leaves at once (a capture's reference pose: CMU's BVH conversions
-// open on a T-pose for one frame, then the take), else 0: its first step turns some joint over
-// 0.2 rad and four times the clip's 95th-percentile step. Copied, that frame flashes by wherever
-// a run starts at the clip's start.
-int reference_frames(const motion::Motion& m) {
-  const int F = m.frame_count();
-  if (F < 4) return 0;
-  auto step = [&](int f) {
-    double most = 0;
-    for (int j = 1; j < m.joint_count(); ++j) most = std::max(most, motion::angle_between(m.rotation(f, j), m.rotation(f + 1, j)));
-    return most;
-  };
-  std::vector<double> rest;
-  for (int f = 1; f + 1 < F; ++f) rest.push_back(step(f));
-  std::nth_element(rest.begin(), rest.begin() + rest.size() * 95 / 100, rest.end());
-  const double first = step(0);
-  return first > 0.2 && first > 4 * rest[rest.size() * 95 / 100] ? 1 : 0;
-}
-
 Synthesis run_synthesis(const std::vector<motion::Motion>& input, const SynthesisOptions& o, const Guide& guide) {
   std::string why;
   if (!o.Validate(&why)) throw motion::Error(why);
@@ -184,10 +161,12 @@ Synthesis run_synthesis(const std::vector<motion::Motion>& input, const Synthesi
   const int p = o.patch_frames;
   if (input.empty()) throw motion::Error("synthesize: give at least one exemplar");
   check_exemplars(input, 2);  // one skeleton, one rate; their length is checked at the matching rate
-  std::vector<motion::Motion> given;  // without their reference poses
+  // Without a reference pose keyed before the take (CMU's T-pose frame): copied, it flashes by
+  // wherever a run starts at the clip's start, and its patches drew GenMM's matches onto one key.
+  std::vector<motion::Motion> given;
   std::vector<int> lead;
   for (const motion::Motion& m : input) {
-    lead.push_back(reference_frames(m));
+    lead.push_back(motion::leading_jump_frames(m));
     given.push_back(lead.back() > 0 ? motion::crop(m, lead.back(), m.frame_count()) : m);
   }
   const double rate = given[0].fps();
