@@ -81,24 +81,26 @@ validate::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string
   const validate::Subject target = load_subject(input, o.creature, o.frame, o.input_canonical, false, frame);
   validate::AnalysisOptions ao;
   ao.simulate = !o.no_sim;
-  ao.search = o.search;
-  ao.search_options.seed = o.search_seed;
+  ao.search = o.search || o.controller == "search";
+  ao.predictive = o.controller == "predictive";
+  ao.search_options.seed = ao.predictive_options.seed = o.search_seed;
   if (o.batch_mode) {
-    ao.search_options.threads = 1;
+    ao.search_options.threads = ao.predictive_options.threads = 1;
   } else {
-    // A line every tenth of the clip: the search takes minutes on a long one.
+    // A line every tenth of the clip: the corrections take seconds to minutes on a long one.
     ao.search_progress = [input, last = -1](int done, int frames) mutable {
       const int tenth = 10 * done / std::max(1, frames);
-      if (tenth != last) std::fprintf(stderr, "%s: search %d/%d frames\n", input.c_str(), done, frames), last = tenth;
+      if (tenth != last) std::fprintf(stderr, "%s: corrected rollout %d/%d frames\n", input.c_str(), done, frames), last = tenth;
       return true;
     };
   }
   ao.froude_leg_m = target.leg_m;
   validate::ClipAnalysis a = validate::analyse_clip(target.motion, target.spec, target.roles, ao);
   if (a.search) {
-    std::fprintf(stderr, "%s: search kept it up %d/%d frames (plain tracking %d) in %.1f s: %ld trials, %d backtracks, %.0f steps/s\n",
-                 input.c_str(), a.search->frames, a.frames, a.search->plain_frames, a.search->seconds, a.search->trials,
-                 a.search->backtracks, a.search->steps_per_second);
+    std::fprintf(stderr, "%s: %s kept it up %d/%d frames (plain tracking %d) in %.1f s: %ld %s, %d backtracks, %.0f steps/s\n",
+                 input.c_str(), a.search->controller.c_str(), a.search->frames, a.frames, a.search->plain_frames, a.search->seconds,
+                 a.search->trials, a.search->controller == "window search" ? "trial windows" : "rollouts", a.search->backtracks,
+                 a.search->steps_per_second);
   }
   validate::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
   info.floor = frame.floor.name();
@@ -152,10 +154,12 @@ Runner add_validate_command(CLI::App& app) {
   cmd->add_flag("--list-metrics", *list, "Print every metric (id, unit, thresholds, what it measures) as a Markdown table");
   cmd->add_flag("--no-sheet", o->no_sheet, "No contact sheet of the body in the report (it needs OpenGL; about a second a clip)");
   cmd->add_flag("--no-sim", o->no_sim, "Skip the forward tracking rollouts (kinematic and inverse-dynamics metrics only)");
-  cmd->add_flag("--search", o->search,
-                "Where plain tracking falls, search for corrections to the servo targets that keep the creature up "
-                "(survival is then the search's; minutes for a long clip)");
-  cmd->add_option("--search-seed", o->search_seed, "Seed of the search's random trials")->needs("--search");
+  cmd->add_option("--controller", o->controller,
+                  "Where plain tracking falls, what corrects the servo targets to keep the creature up: predictive (sampled "
+                  "plans rolled 0.3 s ahead; seconds), search (the window search; minutes for a long clip) or plain (none)")
+      ->check(CLI::IsMember({"predictive", "search", "plain"}));
+  cmd->add_flag("--search", o->search, "The same as --controller search");
+  cmd->add_option("--search-seed", o->search_seed, "Seed of the corrections' random trials");
   cmd->add_flag("--canonical", o->input_canonical,
                 "The clip is Puppetry's own output (meters, Y-up, its floor at zero): read as it is (the source is still detected)");
   o->frame.add_to(*cmd);

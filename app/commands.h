@@ -103,9 +103,12 @@ struct ValidateRequest {
   FrameOptions frame;
   bool no_sim = false;
   bool no_sheet = false;  // no contact sheet in the report
-  bool search = false;
+  // Where plain tracking falls: "predictive" (sampled plans, the default), "search" (the
+  // window search) or "plain" (no corrections).
+  std::string controller = "predictive";
+  bool search = false;      // --search: the controller "search"
   uint64_t search_seed = 1;
-  bool batch_mode = false;  // clips in parallel: each search on one thread, no progress lines
+  bool batch_mode = false;  // clips in parallel: each correction on one thread, no progress lines
   bool input_canonical = false;  // the input is Puppetry's own output (meters, Y-up): read as it is
 };
 // The clip (or built-in) as validate reads it, with its body (its creature's, or derived from it);

@@ -32,3 +32,5 @@ target_compile_definitions(bench_witness PRIVATE PUPPETRY_SOURCE_DIR="${PROJECT_
 
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE puppetry::view benchmark::benchmark)
+add_executable(bench_predictive bench_predictive.cpp)
+target_link_libraries(bench_predictive PRIVATE puppetry::validate)

@@ -37,6 +37,7 @@ struct Geom {
   Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // capsule axis ends (sphere: centre in a)
   double radius_m = 0;
   bool sole = false;
+  double half_width_m = 0;  // > 0: a flat sole as a box this wide either side of its axis (a capsule can roll sideways)
   double volume_m3() const {
     const double ball = 4.0 / 3.0 * kPi * radius_m * radius_m * radius_m;
     return sphere ? ball : ball + kPi * radius_m * radius_m * (b - a).norm();
@@ -46,7 +47,7 @@ struct Geom {
 
 // Capsules along the bones, shortened so they neither poke past the joints nor touch the floor
 // at rest; a sole under each foot (a flat one from heel to toe, or a paw sphere).
-std::vector<Geom> build_geometry(const BodySpec& spec, std::vector<int>* sole_owner) {
+std::vector<Geom> build_geometry(const BodySpec& spec, std::vector<int>* sole_owner, double sole_half_width = 0) {
   const motion::Skeleton& s = spec.skeleton;
   const std::vector<Vec3> rest = s.rest_positions();
   std::vector<Geom> geoms;
@@ -86,6 +87,8 @@ std::vector<Geom> build_geometry(const BodySpec& spec, std::vector<int>* sole_ow
       // Heel under the foot joint, toe at the lowest point, resting on the floor.
       const Vec3 heel(rest[foot].x(), 0, rest[foot].z());
       geoms.push_back({foot, false, heel + Vec3(0, r, 0) - rest[foot], Vec3(toe.x(), r, toe.z()) - rest[foot], r, true});
+      const double length = (toe - heel).norm() + 2 * r;
+      geoms.back().half_width_m = sole_half_width > 0 ? std::max(r, sole_half_width * length) : 0;
       sole_owner->push_back(foot);
     } else {
       const int owner = owner_of(s, low);
@@ -214,7 +217,7 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
   if (static_cast<int>(spec.radius_m.size()) != J) throw motion::Error("body spec: one radius per joint is needed");
   if (!(spec.mass_kg > 0)) throw motion::Error("body spec: the mass must be positive");
   std::vector<int> sole_owner;
-  const std::vector<Geom> geoms = build_geometry(spec, &sole_owner);
+  const std::vector<Geom> geoms = build_geometry(spec, &sole_owner, o.box_soles ? o.sole_half_width : 0);
   double volume = 0;
   for (const Geom& g : geoms) volume += g.volume_m3();
   const double density = spec.mass_kg / volume;
@@ -302,6 +305,15 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
       if (geom.sphere) {
         body_xml += in + "  <geom name=\"" + name + "\" type=\"sphere\"" + cls + " pos=\"" + vec(to_mujoco(geom.a)) +
                     "\" size=\"" + num(geom.radius_m) + "\"/>\n";
+      } else if (geom.half_width_m > 0) {
+        // Its length along the heel-to-toe axis (horizontal at rest), turned about the vertical;
+        // the capsule's mass, so the body's mass does not depend on the sole's shape.
+        const Vec3 along = to_mujoco(geom.b - geom.a);
+        const double yaw = std::atan2(along.y(), along.x());
+        body_xml += in + "  <geom name=\"" + name + "\" type=\"box\"" + cls + " pos=\"" + vec(to_mujoco(geom.centre())) +
+                    "\" quat=\"" + num(std::cos(yaw / 2)) + " 0 0 " + num(std::sin(yaw / 2)) + "\" size=\"" +
+                    num(0.5 * along.norm() + geom.radius_m) + " " + num(geom.half_width_m) + " " + num(geom.radius_m) +
+                    "\" mass=\"" + num(density * geom.volume_m3()) + "\"/>\n";
       } else {
         body_xml += in + "  <geom name=\"" + name + "\" type=\"capsule\"" + cls + " fromto=\"" + vec(to_mujoco(geom.a)) + " " +
                     vec(to_mujoco(geom.b)) + "\" size=\"" + num(geom.radius_m) + "\"/>\n";

@@ -38,6 +38,11 @@ struct MjcfOptions {
   double damping_ratio = 1.0;   // of critical, from the subtree's inertia about the joint
   bool self_collision = true;   // parts collide with each other (neighbours never do)
   bool checker_floor = false;   // a checkered floor to see sliding by (looks only: the physics is the same)
+  // Flat soles (heel to toe) as boxes `sole_half_width` × their length wide either side, not
+  // capsules: a capsule touches along a line and rolls sideways, so a foot could push no moment
+  // about its own length.
+  bool box_soles = true;
+  double sole_half_width = 0.2;
 };
 
 struct MjcfHinge {

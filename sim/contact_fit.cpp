@@ -34,8 +34,20 @@ std::vector<SoleEnd> sole_ends(const Creature& c, const mjModel* m, const mjData
   const int geom = c.sole_geom[foot];
   const mjtNum* centre = d->geom_xpos + 3 * geom;
   const mjtNum* axis = d->geom_xmat + 9 * geom;  // row-major: the local z axis is column 2
-  const double half = m->geom_type[geom] == mjGEOM_CAPSULE ? m->geom_size[3 * geom + 1] : 0;
   std::vector<SoleEnd> ends;
+  if (m->geom_type[geom] == mjGEOM_BOX) {
+    // The bottom face's corners (local z is up at rest).
+    const mjtNum* size = m->geom_size + 3 * geom;
+    for (double sx : {-1.0, 1.0}) {
+      for (double sy : {-1.0, 1.0}) {
+        mjtNum p[3];
+        for (int i = 0; i < 3; ++i) p[i] = centre[i] + sx * size[0] * axis[3 * i] + sy * size[1] * axis[3 * i + 1] - size[2] * axis[3 * i + 2];
+        ends.push_back({p[0], p[1], p[2]});
+      }
+    }
+    return ends;
+  }
+  const double half = m->geom_type[geom] == mjGEOM_CAPSULE ? m->geom_size[3 * geom + 1] : 0;
   for (double e : half > 0 ? std::vector<double>{-half, half} : std::vector<double>{0}) {
     ends.push_back({centre[0] + e * axis[2], centre[1] + e * axis[5], centre[2] + e * axis[8] - m->geom_size[3 * geom]});
   }

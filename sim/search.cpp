@@ -40,16 +40,6 @@ struct Trial {
   int failed_at = -1;                     // frame of a termination, -1 when none
 };
 
-// How far frame g of a rollout is from the motion, in leg lengths and radians: the bodies'
-// distance, the root's tilt and the root's velocity (a state moving off the motion falls later).
-double frame_cost(const Tracker& t, const mjData* d, int g, const FrameCheck& check) {
-  const double leg = t.leg_length_m(), speed = std::sqrt(9.81 * leg);
-  const double* v = t.reference_qvel(g);
-  double lin = 0, ang = 0;
-  for (int i = 0; i < 3; ++i) lin += (d->qvel[i] - v[i]) * (d->qvel[i] - v[i]), ang += (d->qvel[3 + i] - v[3 + i]) * (d->qvel[3 + i] - v[3 + i]);
-  return check.tracking_error_m / leg + check.root_error_m / leg + check.tilt_rad + 0.3 * std::sqrt(lin) / speed + 0.05 * std::sqrt(ang);
-}
-
 // Impossible options are bad input, named.
 void check_options(const TrackingOptions& tracking, const SearchOptions& o) {
   if (tracking.assist) throw Error("search_tracking: the assist must be off (the search looks for what the creature can do alone)");
@@ -109,7 +99,7 @@ int run_trial(Trial& t, const Branch& from, int f0, int f1, const std::vector<do
     const FrameCheck check = tracker.check(d, f + 1, segment->sole_contact.data() + segment->sole_contact.size() - feet);
     segment->checks.push_back(check);
     segment->offset_rad.insert(segment->offset_rad.end(), offset.begin(), offset.end());
-    cost += frame_cost(tracker, d, f + 1, check);
+    cost += off_motion_cost(tracker, d, f + 1, check);
     if (!check.failure.empty()) {
       t.failed_at = f + 1;
       ++simulated;

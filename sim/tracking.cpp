@@ -48,13 +48,24 @@ class ServoGains {
       }
       if (feet_below != 1) leg_[i] = -1;
     }
+    // The servos' damping as the hinges' own, under semi-implicit Euler (implicit in joint
+    // damping): the same forces, but MuJoCo 2.2.2's implicit integrator spends 40 % of a step adding
+    // each actuator's dense velocity derivative, and this runs the rollouts 2.8 times as fast.
+    m_->opt.integrator = mjINT_EULER;
+    own_damping_.resize(nu);
+    for (int i = 0; i < nu; ++i) {
+      double& damping = m_->dof_damping[m_->jnt_dofadr[m_->actuator_trnid[2 * i]]];
+      own_damping_[i] = damping;
+      damping += kv_[i];
+      m_->actuator_biasprm[i * mjNBIAS + 2] = 0;
+    }
   }
   void schedule(const motion::ContactLabels& contacts, int frame) {
     for (int i = 0; i < m_->nu; ++i) {
       const double scale = leg_[i] >= 0 && !contacts.in_contact(leg_[i], frame) ? stiffest_[i] : 1.0;
       m_->actuator_gainprm[i * mjNGAIN] = scale * kp_[i];
       m_->actuator_biasprm[i * mjNBIAS + 1] = -scale * kp_[i];
-      m_->actuator_biasprm[i * mjNBIAS + 2] = -std::sqrt(scale) * kv_[i];
+      m_->dof_damping[m_->jnt_dofadr[m_->actuator_trnid[2 * i]]] = own_damping_[i] + std::sqrt(scale) * kv_[i];
       lead_[i] = (kp_[i] > 0 ? kv_[i] / (std::sqrt(scale) * kp_[i]) : 0) + (scale > 1 ? swing_lead_s_ : 0);
     }
   }
@@ -64,7 +75,7 @@ class ServoGains {
  private:
   mjModel* m_;
   double swing_lead_s_;
-  std::vector<double> kp_, kv_, lead_, stiffest_;
+  std::vector<double> kp_, kv_, lead_, stiffest_, own_damping_;
   std::vector<int> leg_;
 };
 
@@ -134,7 +145,7 @@ struct Tracker::Impl {
     jacp.resize(3 * nv), jacr.resize(3 * nv);
     // How far a sole reaches from its centre: half a flat sole's length (a paw's point carries no moment).
     sole_reach_m.assign(m->ngeom, 0);
-    for (int g : c.sole_geom) sole_reach_m[g] = m->geom_type[g] == mjGEOM_CAPSULE ? m->geom_size[3 * g + 1] : 0;
+    for (int g : c.sole_geom) sole_reach_m[g] = m->geom_type[g] == mjGEOM_CAPSULE || m->geom_type[g] == mjGEOM_BOX ? m->geom_size[3 * g + (m->geom_type[g] == mjGEOM_BOX ? 0 : 1)] : 0;
   }
 
   double own_inertia(int b) const { return (m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2]) / 3; }
@@ -243,27 +254,41 @@ struct Tracker::Impl {
     }
   }
 
-  void shift_map(int g, double* map) {
-    std::fill(map, map + 6 * nu, 0.0);
+  // The reference pose of frame g in `ref`, with what mj_jac needs (the dofs' motion axes, subtree centres).
+  void pose_reference(int g) {
     std::copy_n(&s.qpos[static_cast<size_t>(g) * nq], nq, ref->qpos);
     mj_kinematics(m, ref.get());
-    mj_comPos(m, ref.get());  // mj_jac needs the dofs' motion axes (cdof) and subtree centres
+    mj_comPos(m, ref.get());
+  }
+
+  // Foot k's leg at the posed reference: its actuators, and the servo-target change per meter its
+  // sole moves relative to the body (damped least squares: a leg near full stretch should not
+  // answer with huge turns). False when no actuator moves that foot alone.
+  bool leg_inverse(int k, std::vector<int>& acts, Eigen::MatrixXd& solve) {
+    acts.clear();
+    for (int i = 0; i < nu; ++i) if (servo->leg(i) == k) acts.push_back(i);
+    if (acts.empty()) return false;
+    const int g_sole = c.sole_geom[k];
+    mj_jac(m, ref.get(), jacp.data(), nullptr, ref->geom_xpos + 3 * g_sole, m->geom_bodyid[g_sole]);
+    Eigen::MatrixXd j(3, acts.size());
+    for (size_t a = 0; a < acts.size(); ++a) {
+      const int dof = m->jnt_dofadr[m->actuator_trnid[2 * acts[a]]];
+      for (int r = 0; r < 3; ++r) j(r, a) = jacp[r * nv + dof];
+    }
+    solve = j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).inverse();
+    return true;
+  }
+
+  void shift_map(int g, double* map) {
+    std::fill(map, map + 6 * nu, 0.0);
+    pose_reference(g);
     const mjtNum* origin = ref->xpos + 3 * root;
+    std::vector<int> acts;
+    Eigen::MatrixXd solve;
     for (size_t k = 0; k < c.sole_geom.size(); ++k) {
       if (contacts && !contacts->in_contact(static_cast<int>(k), g)) continue;
-      std::vector<int> acts;
-      for (int i = 0; i < nu; ++i) if (servo->leg(i) == static_cast<int>(k)) acts.push_back(i);
-      if (acts.empty()) continue;
-      const int g_sole = c.sole_geom[k];
-      const mjtNum* p = ref->geom_xpos + 3 * g_sole;
-      mj_jac(m, ref.get(), jacp.data(), nullptr, p, m->geom_bodyid[g_sole]);
-      Eigen::MatrixXd j(3, acts.size());
-      for (size_t a = 0; a < acts.size(); ++a) {
-        const int dof = m->jnt_dofadr[m->actuator_trnid[2 * acts[a]]];
-        for (int r = 0; r < 3; ++r) j(r, a) = jacp[r * nv + dof];
-      }
-      // Damped least squares: a leg near full stretch should not answer with huge turns.
-      const Eigen::MatrixXd solve = j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).inverse();
+      if (!leg_inverse(static_cast<int>(k), acts, solve)) continue;
+      const mjtNum* p = ref->geom_xpos + 3 * c.sole_geom[k];
       const Eigen::Vector3d arm(p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]);
       for (int col = 0; col < 6; ++col) {
         Eigen::Vector3d e = Eigen::Vector3d::Zero();
@@ -272,6 +297,21 @@ struct Tracker::Impl {
         const Eigen::Vector3d foot_move = col < 3 ? Eigen::Vector3d(-e) : Eigen::Vector3d(-e.cross(arm));
         const Eigen::VectorXd dq = solve * foot_move;
         for (size_t a = 0; a < acts.size(); ++a) map[acts[a] * 6 + col] = dq[a];
+      }
+    }
+  }
+
+  void step_map(int g, double* map) {
+    std::fill(map, map + 3 * nu, 0.0);
+    if (!contacts) return;
+    pose_reference(g);
+    std::vector<int> acts;
+    Eigen::MatrixXd solve;
+    for (size_t k = 0; k < c.sole_geom.size(); ++k) {
+      if (contacts->in_contact(static_cast<int>(k), g) || !leg_inverse(static_cast<int>(k), acts, solve)) continue;
+      for (int col = 0; col < 3; ++col) {
+        const Eigen::VectorXd dq = solve.col(col);
+        for (size_t a = 0; a < acts.size(); ++a) map[acts[a] * 3 + col] = dq[a];
       }
     }
   }
@@ -379,6 +419,15 @@ double Tracker::assist_force_n() const { return impl_->o.assist ? mju_norm3(impl
 double Tracker::assist_moment_nm() const { return impl_->o.assist ? mju_norm3(impl_->assist_moment) : 0; }
 FrameCheck Tracker::check(const mjData* d, int g, uint8_t* sole_contact) { return impl_->check(d, g, sole_contact); }
 void Tracker::body_shift_map(int g, double* map) { impl_->shift_map(g, map); }
+void Tracker::step_map(int g, double* map) { impl_->step_map(g, map); }
+
+double off_motion_cost(const Tracker& t, const mjData* d, int g, const FrameCheck& check) {
+  const double leg = t.leg_length_m(), speed = std::sqrt(9.81 * leg);
+  const double* v = t.reference_qvel(g);
+  double lin = 0, ang = 0;
+  for (int i = 0; i < 3; ++i) lin += (d->qvel[i] - v[i]) * (d->qvel[i] - v[i]), ang += (d->qvel[3 + i] - v[3 + i]) * (d->qvel[3 + i] - v[3 + i]);
+  return check.tracking_error_m / leg + check.root_error_m / leg + check.tilt_rad + 0.3 * std::sqrt(lin) / speed + 0.05 * std::sqrt(ang);
+}
 
 void TrackingTrace::reset(int frame_count, int foot_count) {
   frames = frame_count;

@@ -100,6 +100,10 @@ class Tracker {
   // to move the body by a small twist (k: x, y, z, then turns about x, y, z through the root;
   // world) while the feet on the floor stay where they are.
   void body_shift_map(int g, double* map);
+  // How the servo targets of frame g change (map[actuator * 3 + k], radians per meter) to put the
+  // feet in the air (by the contact labels) further along world x, y or z (k = 0, 1, 2): where
+  // the next step lands. All zero without labels.
+  void step_map(int g, double* map);
   // The reference's state at frame g (qpos nq, qvel nv).
   const double* reference_qpos(int g) const;
   const double* reference_qvel(int g) const;
@@ -108,6 +112,11 @@ class Tracker {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// How far frame g of a rollout is from the motion, in leg lengths and radians: the bodies'
+// distance, the root's tilt and the root's velocity (a state moving off the motion falls later).
+// What the search and the predictive controller minimise.
+double off_motion_cost(const Tracker& t, const mjData* d, int g, const FrameCheck& check);
 
 // `feed_forward` (may be null): hinge torques per frame from inverse_dynamics, added to the PD.
 // `contacts` (may be null): the motion's contact labels, one foot per sole of the creature, in

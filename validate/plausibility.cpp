@@ -44,32 +44,36 @@ FallContext fall_context(const sim::TrackingTrace& alone, const motion::ContactL
   return c;
 }
 
-// The search's rollout where plain tracking (`plain`) fell. It may stand on every sole near the
-// floor, and its feed-forward is the inverse dynamics with those soles.
+// The corrected rollout where plain tracking (`plain`) fell. It may stand on every sole near the
+// floor, and its feed-forward is the inverse dynamics with those soles (what the viewer replays).
 struct SearchedRollout : SearchOutcome {
   sim::TrackingTrace trace;
 };
-SearchedRollout search_rollout(const sim::Creature& model, const motion::Motion& m, const motion::ContactLabels& labels,
-                               const sim::ReplayTrace& replay, const AnalysisOptions& o, const sim::TrackingTrace& plain) {
+SearchedRollout corrected_rollout(const sim::Creature& model, const motion::Motion& m, const motion::ContactLabels& labels,
+                                  const sim::ReplayTrace& replay, const AnalysisOptions& o, const sim::TrackingTrace& plain) {
   const motion::ContactLabels support = sim::support_labels(labels, replay, o.support_height_m);
   const sim::InverseDynamicsTrace id = sim::inverse_dynamics(model, m, support);
-  sim::SearchSummary s = sim::search_tracking(model, m, {}, &id.hinge_torque_nm, &support, o.search_options, o.search_progress);
   SearchedRollout r;
+  if (o.search) {
+    sim::SearchSummary s = sim::search_tracking(model, m, {}, &id.hinge_torque_nm, &support, o.search_options, o.search_progress);
+    r.controller = "window search";
+    r.trace = std::move(s.trace), r.trials = s.trials, r.backtracks = s.backtracks, r.seconds = s.seconds;
+    r.nu = s.nu, r.target_offset_rad = std::move(s.target_offset_rad);
+  } else {
+    sim::PredictiveSummary s = sim::predictive_tracking(model, m, {}, &id.hinge_torque_nm, &support, o.predictive_options, o.search_progress);
+    r.controller = "predictive sampling";
+    r.trace = std::move(s.trace), r.trials = s.rollouts, r.backtracks = s.backtracks, r.seconds = s.seconds;
+    r.nu = s.nu, r.target_offset_rad = std::move(s.target_offset_rad);
+  }
   r.plain_frames = plain.survived_frames;
-  r.frames = s.trace.survived_frames;
-  r.failure = s.trace.failure;
-  r.trials = s.trials;
-  r.backtracks = s.backtracks;
-  r.seconds = s.seconds;
-  r.steps_per_second = s.trace.steps_per_second;
-  const int reached = std::max(1, s.trace.survived_frames);
-  const std::vector<double> error(s.trace.tracking_error_m.begin(), s.trace.tracking_error_m.begin() + reached);
-  const std::vector<double> root(s.trace.root_error_m.begin(), s.trace.root_error_m.begin() + reached);
+  r.frames = r.trace.survived_frames;
+  r.failure = r.trace.failure;
+  r.steps_per_second = r.trace.steps_per_second;
+  const int reached = std::max(1, r.trace.survived_frames);
+  const std::vector<double> error(r.trace.tracking_error_m.begin(), r.trace.tracking_error_m.begin() + reached);
+  const std::vector<double> root(r.trace.root_error_m.begin(), r.trace.root_error_m.begin() + reached);
   r.median_tracking_error_m = motion::percentile(error, 0.5);
   r.p95_root_error_m = motion::percentile(root, 0.95);
-  r.nu = s.nu;
-  r.target_offset_rad = std::move(s.target_offset_rad);
-  r.trace = std::move(s.trace);
   return r;
 }
 
@@ -173,8 +177,8 @@ void simulation_metrics(const Evidence& e, const AnalysisOptions& o, ClipAnalysi
   assisted.assist = true;
   const sim::TrackingTrace helped = sim::track(e.model, e.m, assisted, &e.id.hinge_torque_nm, &e.labels);
   sim::TrackingTrace alone = sim::track(e.model, e.m, {}, &e.id.hinge_torque_nm, &e.labels);
-  if (o.search && !alone.failure.empty()) {
-    SearchedRollout searched = search_rollout(e.model, e.m, e.labels, e.replay, o, alone);
+  if ((o.search || o.predictive) && !alone.failure.empty()) {
+    SearchedRollout searched = corrected_rollout(e.model, e.m, e.labels, e.replay, o, alone);
     alone = std::move(searched.trace);
     a.search = static_cast<const SearchOutcome&>(searched);
   }
@@ -186,7 +190,7 @@ void simulation_metrics(const Evidence& e, const AnalysisOptions& o, ClipAnalysi
   a.fall = fall_context(alone, e.labels, e.id, e.dt);
   // Survival warns but never fails: the controller does not yet keep trots, runs or real mocap up.
   a.metrics.push_back(grade("survival", static_cast<double>(alone.survived_frames) / std::max(1, alone.frames),
-                            a.search ? "searching for corrections to its servo targets" : ""));
+                            a.search ? "with corrections to its servo targets (" + a.search->controller + ")" : ""));
   a.metrics.back().verdict = alone.survived_frames >= alone.frames - 1 ? Verdict::Pass : Verdict::Warn;
   a.metrics.back().worst_begin = a.fall.begin, a.metrics.back().worst_end = a.fall.end;
   // Tracking error and assist effort warn only, for the same reason: the assisted controller's

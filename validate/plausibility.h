@@ -10,6 +10,7 @@
 #include "motion/contacts.h"
 #include "motion/motion.h"
 #include "motion/roles.h"
+#include "sim/predictive.h"
 #include "sim/search.h"
 
 namespace puppetry::validate {
@@ -38,12 +39,14 @@ struct FallContext {
   double most_zmp_outside_m = 0;       // farthest the clip's zero-moment point lies off its support there
 };
 
-// The sampled search's rollout (sim/search.h), run when plain tracking fell.
+// The corrected rollout (predictive sampling, sim/predictive.h, or the window search,
+// sim/search.h), run when plain tracking fell.
 struct SearchOutcome {
+  std::string controller;              // "predictive sampling" or "window search"
   int plain_frames = 0;                // how far plain tracking got
   int frames = 0;                      // how far the search got
   std::string failure;                 // why it ended early ("" when it did not)
-  long trials = 0;
+  long trials = 0;                     // rollouts (predictive) or trial windows (search) simulated
   int backtracks = 0;
   double seconds = 0;                  // wall clock (not in the report: it would not be deterministic)
   double steps_per_second = 0;         // physics steps, all threads
@@ -80,11 +83,14 @@ struct ClipAnalysis {
 
 struct AnalysisOptions {
   bool simulate = true;  // forward tracking rollouts (the slowest part)
-  // Where plain tracking falls, search for servo-target corrections that keep the creature up
-  // (sim/search.h; a minute or more for a long clip). Survival is then the search's.
+  // Where plain tracking falls, the unassisted rollout gets corrections to its servo targets:
+  // planned by predictive sampling (sim/predictive.h; the default), or with `search` by the
+  // window search (sim/search.h; minutes for a long clip). Survival is then theirs.
+  bool predictive = true;
+  sim::PredictiveOptions predictive_options;
   bool search = false;
   sim::SearchOptions search_options;
-  sim::SearchProgress search_progress;
+  sim::SearchProgress search_progress;  // of either
   double support_height_m = 0.03;  // the search may stand on soles this close to the floor (sim::support_labels)
   // The Froude scale of the froude metric (a creature's hip height, as gaits and retargets use);
   // 0: the mean limb length of the feet.

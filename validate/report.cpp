@@ -158,7 +158,7 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
     }
     if (a.search) {
       // No wall-clock time here: the same seed and clip give the same report.
-      j["simulation"]["search"] = {{"plain_frames", a.search->plain_frames}, {"frames", a.search->frames},
+      j["simulation"]["search"] = {{"controller", a.search->controller}, {"plain_frames", a.search->plain_frames}, {"frames", a.search->frames},
                                    {"failure", a.search->failure}, {"trials", a.search->trials},
                                    {"backtracks", a.search->backtracks},
                                    {"median_tracking_error_m", a.search->median_tracking_error_m},
@@ -187,11 +187,12 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
        "</p>\n";
   h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
   if (a.survived_frames.size() == 2) {
-    h += std::string(a.search ? " · unassisted rollout, searched: " : " · unassisted rollout: ") + std::to_string(a.survived_frames[1]) + "/" +
+    h += std::string(a.search ? " · unassisted rollout, corrected: " : " · unassisted rollout: ") + std::to_string(a.survived_frames[1]) + "/" +
          std::to_string(a.frames) + " frames";
     if (a.search) {
-      h += " (plain tracking fell at " + fmt(a.search->plain_frames * a.frame_time_s, "%.2f") + " s; the search ran " +
-           std::to_string(a.search->trials) + " trial windows, backed up " + std::to_string(a.search->backtracks) +
+      h += " (plain tracking fell at " + fmt(a.search->plain_frames * a.frame_time_s, "%.2f") + " s; " + a.search->controller + " ran " +
+           std::to_string(a.search->trials) + (a.search->controller == "window search" ? " trial windows" : " rollouts") + ", backed up " +
+           std::to_string(a.search->backtracks) +
            " times; its median tracking error " + fmt_cm(a.search->median_tracking_error_m) + ", root within " +
            fmt_cm(a.search->p95_root_error_m) + " of the motion 95 % of the time)";
     }
@@ -258,7 +259,7 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
   }
   // Without help, over the whole clip when the creature stayed up (a fall is told in words above).
   if (a.survived_frames.size() == 2 && a.survived_frames[1] >= a.frames - 1 && !a.alone_tracking_error_m.empty()) {
-    h += time_plot(a.search ? "tracking error without help, searched rollout" : "tracking error without help", seconds,
+    h += time_plot(a.search ? "tracking error without help, corrected rollout" : "tracking error without help", seconds,
                    {a.alone_tracking_error_m, a.alone_root_error_m}, {"mean body error", "root error"}, "m");
   }
   h += "<h2>Gait phase</h2>\n<p>Mid-stance of each foot on a stride clock (cycles after the first foot's, clockwise), "

@@ -272,23 +272,30 @@ TEST(CliValidateShared, CmusSyntheticTPoseFrameIsDroppedAndReported) {
   EXPECT_NE(text.out.find("the first 2 cut off from the take by a jump"), std::string::npos) << text.out;
 }
 
-TEST(CliValidateShared, SearchKeepsTheMannDogWalkingWherePlainTrackingFalls) {
+TEST(CliValidateShared, CorrectionsKeepTheMannDogWalkingWherePlainTrackingFalls) {
   REQUIRE_SHARED_DATA();
   // The walk's first 7.5 s: through the turns where plain tracking falls (at 3–4 s).
-  const std::string dir = tmp("validate_search"), clip = tmp("walk_450.bvh");
-  fs::remove_all(dir);
+  const std::string clip = tmp("walk_450.bvh");
   const Result cut = run("convert " + puppetry::test::shared_file("mann-dog/bvh/D1_047z_KAN01_004.bvh") + " --crop 0:450 -o " + clip);
   ASSERT_EQ(cut.status, 0) << cut.err;
-  const Result r = run("validate " + clip + " --search -o " + dir);
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find(": search 6/450 frames"), std::string::npos) << "no progress shown: " << r.err;
-  EXPECT_NE(r.err.find("search kept it up 450/450 frames"), std::string::npos) << r.err;
-  const std::string json = puppetry::motion::read_file(dir + "/report.json");
-  EXPECT_LT(json_number(json, "plain_frames"), 400) << json;
-  EXPECT_EQ(json_number(json, "unassisted_frames"), 450) << json;
-  EXPECT_LT(json_number(json, "median_tracking_error_m"), 0.08) << json;
-  EXPECT_NE(puppetry::motion::read_file(dir + "/report.html").find("unassisted rollout, searched: 450/450 frames"), std::string::npos);
-  fs::remove_all(dir);
+  // The default controller (predictive sampling) and the window search.
+  for (const std::string& controller : {"predictive sampling", "window search"}) {
+    SCOPED_TRACE(controller);
+    const std::string dir = tmp("validate_corrected");
+    fs::remove_all(dir);
+    const Result r = run("validate " + clip + (controller == "window search" ? " --search" : "") + " --no-sheet -o " + dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find(": corrected rollout "), std::string::npos) << "no progress shown: " << r.err;
+    EXPECT_NE(r.err.find(controller + " kept it up 450/450 frames"), std::string::npos) << r.err;
+    const std::string json = puppetry::motion::read_file(dir + "/report.json");
+    EXPECT_NE(json.find("\"controller\": \"" + controller + "\""), std::string::npos) << json;
+    EXPECT_LT(json_number(json, "plain_frames"), 400) << json;
+    EXPECT_EQ(json_number(json, "unassisted_frames"), 450) << json;
+    EXPECT_LT(json_number(json, "median_tracking_error_m"), 0.08) << json;
+    EXPECT_NE(puppetry::motion::read_file(dir + "/report.html").find("unassisted rollout, corrected: 450/450 frames"), std::string::npos);
+    EXPECT_TRUE(fs::exists(dir + "/search_offsets.bin"));
+    fs::remove_all(dir);
+  }
   fs::remove(clip);
 }
 
@@ -307,9 +314,9 @@ TEST(CliValidate, WritesReportsAndRefusesBadInput) {
   EXPECT_EQ(wrong.status, 2);
   EXPECT_NE(wrong.err.find("mismatch"), std::string::npos) << wrong.err;
   EXPECT_EQ(run("validate -o " + dir).status, 2);
-  // A search seed without the search is a mistake worth saying.
-  const Result seed = run("validate builtin:dog-walk --search-seed 3 -o " + dir);
-  EXPECT_EQ(seed.status, 2);
-  EXPECT_NE(seed.err.find("--search"), std::string::npos) << seed.err;
+  // A controller that does not exist is refused by name.
+  const Result controller = run("validate builtin:dog-walk --controller magic -o " + dir);
+  EXPECT_EQ(controller.status, 2);
+  EXPECT_NE(controller.err.find("--controller"), std::string::npos) << controller.err;
   fs::remove_all(dir);
 }

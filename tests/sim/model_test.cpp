@@ -11,6 +11,7 @@
 #include "../test_data.h"
 #include "models/creature.h"
 #include "models/gait.h"
+#include "models/mjcf.h"
 #include "motion/bvh.h"
 #include "motion/edit.h"
 #include "motion/normalise.h"
@@ -72,6 +73,38 @@ TEST_P(BuiltinModel, LoadsInMujocoTestxml) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Builtin, BuiltinModel, ::testing::Values("human", "dog", "hexapod"));
+
+// A flat sole is a box as wide as a foot: standing, its floor contacts lie on both sides of its
+// length, so the foot can push a moment about it (a heel-to-toe capsule touches along one line
+// and rolls sideways). A paw stays a ball.
+TEST(SimModel, AFlatSoleStandsOnItsWholeWidth) {
+  const models::Creature human = models::load_creature("human");
+  const sim::Creature s = sim::Creature::build(models::body_spec(human));
+  const std::vector<double> qpos = models::motion_qpos(motion::rest_motion(human.skeleton, 1, 1.0 / 60), s.mjcf);
+  sim::DataPtr d(mj_makeData(s.model.get()));
+  std::copy(qpos.begin(), qpos.end(), d->qpos);
+  d->qpos[2] -= 0.002;  // pressed a little into the floor, so every corner touches
+  mj_forward(s.model.get(), d.get());
+  for (int g : s.sole_geom) {
+    ASSERT_EQ(s.model->geom_type[g], mjGEOM_BOX);
+    const mjtNum* frame = d->geom_xmat + 9 * g;  // row-major: column 1 is across the foot
+    const double length = 2 * s.model->geom_size[3 * g];
+    double lo = 1e9, hi = -1e9;
+    int touching = 0;
+    for (int i = 0; i < d->ncon; ++i) {
+      if (d->contact[i].geom1 != g && d->contact[i].geom2 != g) continue;
+      const mjtNum* p = d->contact[i].pos;
+      const mjtNum* c = d->geom_xpos + 3 * g;
+      const double across = (p[0] - c[0]) * frame[1] + (p[1] - c[1]) * frame[4] + (p[2] - c[2]) * frame[7];
+      lo = std::min(lo, across), hi = std::max(hi, across), ++touching;
+    }
+    EXPECT_GE(touching, 4) << "sole geom " << g;
+    EXPECT_GT(hi - lo, 0.3 * length) << "sole geom " << g << ": its contacts span " << hi - lo << " m across a " << length << " m foot";
+  }
+  const models::Creature dog = models::load_creature("dog");
+  const sim::Creature paws = sim::Creature::build(models::body_spec(dog));
+  for (int g : paws.sole_geom) EXPECT_EQ(paws.model->geom_type[g], mjGEOM_SPHERE);
+}
 
 TEST(SimModel, AMismatchedMotionIsRefused) {
   const sim::Creature dog = sim::Creature::build(models::body_spec(models::load_creature("dog")));

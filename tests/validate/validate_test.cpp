@@ -38,9 +38,10 @@ Subject dog_walk() {
   return s;
 }
 
-validate::ClipAnalysis analyse(const Subject& s, const motion::Motion& m, bool simulate = false) {
+validate::ClipAnalysis analyse(const Subject& s, const motion::Motion& m, bool simulate = false, bool corrected = true) {
   validate::AnalysisOptions o;
   o.simulate = simulate;
+  o.predictive = corrected;
   return validate::analyse_clip(m, models::body_spec(s.creature), s.creature.roles(), o);
 }
 
@@ -99,8 +100,8 @@ TEST(Plausibility, ThreeTimesTooFastNeedsAHandOfGod) {
 TEST(Plausibility, AFallIsExplainedByWhatTheClipAskedForBeforeIt) {
   const Subject s = dog_walk();
   motion::Motion fast = s.motion;
-  fast.frame_time_s /= 3;  // three times too fast: no dog keeps this up
-  const validate::ClipAnalysis a = analyse(s, fast, true);
+  fast.frame_time_s /= 3;  // three times too fast: plain tracking cannot keep it up
+  const validate::ClipAnalysis a = analyse(s, fast, true, false);
   ASSERT_LT(a.survived_frames[1], a.frames - 1);
   EXPECT_EQ(a.fall.end, a.survived_frames[1]);
   EXPECT_EQ(a.fall.begin, std::max(0, a.fall.end - static_cast<int>(std::lround(0.5 / a.frame_time_s))));
@@ -365,7 +366,10 @@ TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
     // As validate reads it: normalised, its jump frames cut, its body derived standing.
     const validate::Subject s = validate::subject_of(motion::normalise(motion::read_bvh(path)), "", path);
     const motion::Motion& m = s.motion;
-    const validate::ClipAnalysis a = validate::analyse_clip(m, s.spec, s.roles);
+    // Plain tracking only: survival warns but never fails, and corrections would take minutes here.
+    validate::AnalysisOptions o;
+    o.predictive = false;
+    const validate::ClipAnalysis a = validate::analyse_clip(m, s.spec, s.roles, o);
     if (path.find("D1_ex04") != std::string::npos) {
       // Not possible as captured: the dog rears up and stays 13 cm or more clear of the floor for
       // over a second (2.0–3.5 s), held up by something the capture does not show.
