@@ -3,7 +3,7 @@
 // made from the built-in ones (validate/corruption.h). Prints, as Markdown: survival and assist
 // effort on clean and broken motion, how often each corruption's own metric catches it, and the
 // area under the ROC curve of the overall verdict. A timed CLI run, not a Google Benchmark:
-//   bench_witness [--no-sim] [--threads N] [--json FILE]
+//   bench_witness [--no-sim] [--threads N] [--json FILE] [--only NAME]   (NAME: clips whose name contains it)
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -68,12 +68,13 @@ double auc(const std::vector<double>& clean, const std::vector<double>& broken) 
 int main(int argc, char** argv) {
   bool simulate = true;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  std::string json_path;
+  std::string json_path, only;  // only: clips whose name contains it
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-sim")) simulate = false;
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
-    else return std::fprintf(stderr, "usage: bench_witness [--no-sim] [--threads N] [--json FILE]\n"), 2;
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else return std::fprintf(stderr, "usage: bench_witness [--no-sim] [--threads N] [--json FILE] [--only NAME]\n"), 2;
   }
   std::vector<Case> cases;
   const std::map<std::string, std::vector<std::string>> gaits = {
@@ -108,6 +109,7 @@ int main(int argc, char** argv) {
       cases.push_back({name, "clean", validate::subject_of(motion::normalise(motion::read_bvh(f)), "", name), {}});
     }
   }
+  if (!only.empty()) cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const Case& c) { return c.name.find(only) == std::string::npos; }), cases.end());
   std::vector<Row> rows(cases.size());
   std::atomic<size_t> next{0}, done{0};
   std::mutex print;
@@ -118,6 +120,7 @@ int main(int argc, char** argv) {
       validate::AnalysisOptions o;
       o.simulate = simulate;
       o.froude_leg_m = c.subject.leg_m;
+      o.predictive_options.threads = o.search_options.threads = 1;  // the clips run in parallel instead
       const auto start = std::chrono::steady_clock::now();
       Row r;
       r.name = c.name, r.kind = c.kind;

@@ -23,7 +23,7 @@ target_compile_definitions(models_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURR
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(models_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
-add_executable(sim_tests sim/model_test.cpp sim/dynamics_test.cpp sim/predictive_test.cpp sim/search_test.cpp)
+add_executable(sim_tests sim/model_test.cpp sim/dynamics_test.cpp sim/correction_test.cpp)
 target_link_libraries(sim_tests PRIVATE puppetry::sim GTest::gtest_main)
 target_compile_definitions(sim_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

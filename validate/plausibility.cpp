@@ -179,8 +179,11 @@ void simulation_metrics(const Evidence& e, const AnalysisOptions& o, ClipAnalysi
   sim::TrackingTrace alone = sim::track(e.model, e.m, {}, &e.id.hinge_torque_nm, &e.labels);
   if ((o.search || o.predictive) && !alone.failure.empty()) {
     SearchedRollout searched = corrected_rollout(e.model, e.m, e.labels, e.replay, o, alone);
-    alone = std::move(searched.trace);
-    a.search = static_cast<const SearchOutcome&>(searched);
+    // Kept where it gets further: it stands on other soles, so it can do worse than plain tracking.
+    if (searched.frames > alone.survived_frames) {
+      alone = std::move(searched.trace);
+      a.search = static_cast<const SearchOutcome&>(searched);
+    }
   }
   a.tracking_error_m = helped.tracking_error_m;
   a.alone_tracking_error_m = alone.tracking_error_m;
