@@ -3,7 +3,7 @@
 // (sim/predictive.h), as validate runs them. Prints frames kept up and wall time per clip. A timed
 // CLI run:
 //   bench_predictive [--samples N] [--horizon S] [--replan S] [--shift M] [--turn RAD] [--step M]
-//                    [--settled C] [--seed N] [--threads N] [--max-root LEGS] [--capsule-soles]
+//                    [--settled C] [--budget X] [--seed N] [--threads N] [--max-root LEGS] [--capsule-soles]
 //                    [--own-labels] [--trace EVERY] CLIP...
 // CLIP: creature:gait[:yaw_deg_s] (a 6 s built-in gait) or a BVH path. The corrected rollout
 // stands on every sole near the floor, as in validate (--own-labels: on the labelled ones only);
@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
     else if (a == "--trace" && i + 1 < argc) trace_every = std::atoi(argv[++i]);
     else if (a == "--own-labels") support = false;
     else if (a == "--settled" && i + 1 < argc) po.settled_cost = std::atof(argv[++i]);
+    else if (a == "--budget" && i + 1 < argc) po.budget = std::atof(argv[++i]);
     else if (a == "--max-root" && i + 1 < argc) to.max_root_error = std::atof(argv[++i]);
     else if (a[0] == '-') return std::fprintf(stderr, "bench_predictive: unknown option %s\n", a.c_str()), 2;
     else clips.push_back(a);

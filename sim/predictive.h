@@ -38,7 +38,7 @@ struct PredictiveOptions {
   int backtrack_commits = 2;
   // Frames simulated in all, × the clip's, after which only the last plan and the plain controller
   // are tried (no more rounds or going back): what bounds the cost of a clip that cannot be kept up.
-  double budget = 80;
+  double budget = 150;
   uint64_t seed = 1;
   int threads = 0;            // worker threads (0: the hardware's); the result does not depend on it
 };
