@@ -130,6 +130,16 @@ Rig make_rig(const Creature& c) {
   return rig;
 }
 
+}  // namespace
+
+double similar_stride_hz(double speed_m_s, double leg_m) {
+  if (!(speed_m_s > 0 && leg_m > 0)) return 0;
+  const double froude = speed_m_s * speed_m_s / (kGravity * leg_m);
+  return speed_m_s / (2.3 * std::pow(froude, 0.3) * leg_m);
+}
+
+namespace {
+
 // The gait's parameters after defaults and the Froude relation.
 struct Resolved {
   const GaitSpec* spec = nullptr;
@@ -144,8 +154,7 @@ Resolved resolve(const Creature& c, const GaitOptions& o) {
   r.froude = !std::isnan(o.froude) ? o.froude : r.spec->froude;
   r.speed = !std::isnan(o.speed_m_s) ? o.speed_m_s : std::sqrt(r.froude * kGravity * r.leg_m);
   r.froude = r.speed * r.speed / (kGravity * r.leg_m);
-  // Alexander (1984): relative stride length λ/h ≈ 2.3 (v²/gh)^0.3 across mammals.
-  r.stride_hz = !std::isnan(o.stride_hz) ? o.stride_hz : r.speed / (2.3 * std::pow(r.froude, 0.3) * r.leg_m);
+  r.stride_hz = !std::isnan(o.stride_hz) ? o.stride_hz : similar_stride_hz(r.speed, r.leg_m);
   r.stride_m = r.speed / r.stride_hz;
   r.duty = !std::isnan(o.duty_factor) ? o.duty_factor : r.spec->duty_factor;
   r.step_height = !std::isnan(o.step_height_m) ? o.step_height_m : r.spec->step_height * r.leg_m;
@@ -188,7 +197,10 @@ class FootTrack {
     const double height = step_height_m_ * (1 + 0.1 * seeded_noise(seed_, 100 + leg_, cursor_));
     FootState f;
     f.ground = a.plant + e * (b.plant - a.plant);
-    f.ground.y() += height * std::sin(kPi * s);
+    // Off and onto the floor at twice a sine arc's speed, flatter on top: a foot that skimmed the
+    // floor while it swung forward was sliding (the dog's trot: skate_ratio 0.21).
+    const double arc = std::sin(kPi * s);
+    f.ground.y() += height * arc * (2 - arc);
     f.yaw_rad = lerp(a.yaw_rad, b.yaw_rad, e);
     f.planted = false;
     f.swing = s;
@@ -202,6 +214,75 @@ class FootTrack {
   uint64_t seed_;
   int leg_;
   size_t cursor_ = 0;
+};
+
+// The body's vertical bounce in a running gait, from its own footfalls: each stance pushes with a
+// half-sine force (flat-topped when it outlasts a stance of the gait), the forces are scaled to
+// carry the weight over each stride, and between stances the body falls freely (y'' = −g), as a
+// body in flight must. A cosine bob is not ballistic: a run's flights looked held up, a trot needed
+// 0.6 m·g of outside force. The canter and gallop keep the bob: their footfalls also pitch the body,
+// and without the pitch their zero-moment point left the feet (the gallop's cop_support 0.69 → 0.90
+// when tried).
+class Bounce {
+ public:
+  Bounce() = default;
+  Bounce(const std::vector<FootTrack>& tracks, double t0_s, double t1_s, double stride_s, double duty) {
+    step_s_ = stride_s / 256;
+    t0_s_ = t0_s;
+    const int n = std::max(2, static_cast<int>(std::ceil((t1_s - t0_s) / step_s_)) + 1);
+    const double ramp_s = 0.5 * duty * stride_s;
+    std::vector<double> force(n, 0);
+    for (const FootTrack& track : tracks) {
+      for (const Stance& st : track.stances()) {
+        const double d = st.off_s - st.on_s, r = std::min(0.5 * d, ramp_s);
+        if (d <= 0) continue;
+        const int a = std::max(0, static_cast<int>(std::ceil((st.on_s - t0_s) / step_s_)));
+        const int b = std::min(n - 1, static_cast<int>(std::floor((st.off_s - t0_s) / step_s_)));
+        for (int i = a; i <= b; ++i) {
+          const double tau = t0_s + i * step_s_ - st.on_s;
+          force[i] += std::sin(0.5 * kPi * std::min({1.0, tau / r, (d - tau) / r}));
+        }
+      }
+    }
+    const int half = std::max(1, static_cast<int>(std::lround(0.5 * stride_s / step_s_)));
+    const std::vector<double> mean_force = moving_mean(force, half);
+    std::vector<double> v(n, 0);
+    for (int i = 1; i < n; ++i) {
+      const double accel = mean_force[i] > 0 ? kGravity * (force[i] / mean_force[i] - 1) : 0;
+      v[i] = v[i - 1] + accel * step_s_;
+    }
+    v = minus_moving_mean(v, half);  // integration drift: no net rise or fall over a stride
+    y_.assign(n, 0);
+    for (int i = 1; i < n; ++i) y_[i] = y_[i - 1] + v[i] * step_s_;
+    y_ = minus_moving_mean(y_, half);
+  }
+  // Height above the body's mean, meters.
+  double at(double t_s) const {
+    if (y_.empty()) return 0;
+    const double x = std::clamp((t_s - t0_s_) / step_s_, 0.0, static_cast<double>(y_.size() - 1));
+    const size_t i = std::min(y_.size() - 2, static_cast<size_t>(x));
+    return lerp(y_[i], y_[i + 1], x - i);
+  }
+
+ private:
+  static std::vector<double> moving_mean(const std::vector<double>& x, int half) {
+    const int n = static_cast<int>(x.size());
+    std::vector<double> prefix(n + 1, 0), out(n);
+    for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
+    for (int i = 0; i < n; ++i) {
+      const int a = std::max(0, i - half), b = std::min(n - 1, i + half);
+      out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
+    }
+    return out;
+  }
+  static std::vector<double> minus_moving_mean(std::vector<double> x, int half) {
+    const std::vector<double> mean = moving_mean(x, half);
+    for (size_t i = 0; i < x.size(); ++i) x[i] -= mean[i];
+    return x;
+  }
+
+  double t0_s_ = 0, step_s_ = 1;
+  std::vector<double> y_;
 };
 
 // One frame's body pose before the legs: root placement and the local rotations of the trunk,
@@ -218,8 +299,8 @@ struct BodyPose {
 
 class Poser {
  public:
-  Poser(const Creature& c, const Rig& rig, const Resolved& r, const GaitOptions& o)
-      : c_(c), rig_(rig), r_(r), o_(o), J_(c.skeleton.joint_count()) {
+  Poser(const Creature& c, const Rig& rig, const Resolved& r, const GaitOptions& o, Bounce bounce)
+      : c_(c), rig_(rig), r_(r), o_(o), bounce_(std::move(bounce)), J_(c.skeleton.joint_count()) {
     world_rot_.resize(J_);
     world_pos_.resize(J_);
   }
@@ -243,7 +324,8 @@ class Poser {
     };
     if (g.stepping) {
       const double bob_phase = 2 * kPi * g.bob_beats * (cycle - beta / 2);
-      offset.y() = -g.crouch * L * rf + (g.vaulting ? 1 : -1) * g.bob * L * std::cos(bob_phase) * rf;
+      const double rise = g.bouncing ? bounce_.at(t) : (g.vaulting ? 1 : -1) * g.bob * L * std::cos(bob_phase);
+      offset.y() = (rise - g.crouch * L) * rf;
       if (kind == BodyKind::Biped) {
         // Toward the stance leg, hips turning with the legs, the chest turning against them.
         offset.x() = g.bob * L * std::cos(2 * kPi * (cycle - beta / 2)) * rf;
@@ -327,6 +409,7 @@ class Poser {
         }
         const LegSolveOutput out = solve_leg(rig_.legs[leg], in);
         for (int k = 0; k < 3; ++k) local[rig_.legs[leg].joints[k]] = out.local[k];
+        if (!f.planted) keep_within_limits(rig_.legs[leg].joints[2], local);
         reached = reached && (out.reached || !f.planted);
       }
       // A foot hanging below a three-segment leg's tip stays level, as a two-bone leg's does.
@@ -367,6 +450,24 @@ class Poser {
   }
 
  private:
+  // A swinging leg's last joint holds the foot's planned orientation only as far as its limits
+  // allow: a running human's knee folds the shin back until a level foot would overbend the ankle.
+  void keep_within_limits(int j, std::vector<Quat>& local) const {
+    const auto it = c_.plan.limits.find(c_.skeleton.joints[j].name);
+    if (it == c_.plan.limits.end()) return;
+    const motion::EulerOrder order = c_.skeleton.joints[j].rotation_order();
+    Vec3 angles = motion::to_euler(local[j], order);
+    bool changed = false;
+    for (int k = 0; k < 3; ++k) {
+      const int axis = order.axes[k];
+      const std::array<double, 2>& range = axis == 0 ? it->second.x_deg : axis == 1 ? it->second.y_deg : it->second.z_deg;
+      const double clamped = std::clamp(angles[k], range[0] * motion::kDegToRad, range[1] * motion::kDegToRad);
+      changed = changed || clamped != angles[k];
+      angles[k] = clamped;
+    }
+    if (changed) local[j] = motion::from_euler(angles, order);
+  }
+
   // A shoulder blade turns about its top toward the foot, half as far as the limb does: the
   // shoulder joint moves with the leg, which lengthens a quadruped's forelimb stride as in life.
   void swing_scapula(int j, int parent, const FootState& foot, std::vector<Quat>& local) const {
@@ -429,26 +530,32 @@ class Poser {
   const Rig& rig_;
   const Resolved& r_;
   const GaitOptions& o_;
+  Bounce bounce_;
   int J_;
   std::vector<Quat> world_rot_;
   std::vector<Vec3> world_pos_;
 };
 
-// Lowers `lift` to a smooth curve that never exceeds it: a moving minimum, then a moving mean,
-// each over `half` frames either side.
+// Lowers `lift` to a smooth curve that never exceeds it: a moving minimum over 3·`half` frames
+// either side, then three moving means over `half` (a cubic B-spline's kernel, so the root's
+// acceleration stays continuous; one mean left a velocity kink and a jerk spike at every step).
 std::vector<double> smooth_below(const std::vector<double>& lift, int half) {
   const int n = static_cast<int>(lift.size());
-  std::vector<double> low(n), out(n);
+  std::vector<double> out(n);
   for (int f = 0; f < n; ++f) {
     double m = lift[f];
-    for (int k = std::max(0, f - half); k <= std::min(n - 1, f + half); ++k) m = std::min(m, lift[k]);
-    low[f] = m;
+    for (int k = std::max(0, f - 3 * half); k <= std::min(n - 1, f + 3 * half); ++k) m = std::min(m, lift[k]);
+    out[f] = m;
   }
-  for (int f = 0; f < n; ++f) {
-    const int a = std::max(0, f - half), b = std::min(n - 1, f + half);
-    double sum = 0;
-    for (int k = a; k <= b; ++k) sum += low[k];
-    out[f] = sum / (b - a + 1);
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<double> mean(n);
+    for (int f = 0; f < n; ++f) {
+      const int a = std::max(0, f - half), b = std::min(n - 1, f + half);
+      double sum = 0;
+      for (int k = a; k <= b; ++k) sum += out[k];
+      mean[f] = sum / (b - a + 1);
+    }
+    out = mean;
   }
   return out;
 }
@@ -512,7 +619,7 @@ GaitResult generate_gait(const Creature& c, const GaitOptions& o) {
   motion::Motion& m = result.motion;
   m = motion::rest_motion(c.skeleton, frames, dt);
   const int J = c.skeleton.joint_count();
-  Poser poser(c, rig, r, o);
+  Poser poser(c, rig, r, o, g.stepping && g.bouncing ? Bounce(tracks, -pad, o.seconds + pad, 1 / r.stride_hz, r.duty) : Bounce());
   std::vector<Quat> local(J);
   std::vector<std::vector<FootState>> feet(frames, std::vector<FootState>(c.legs.size()));
   // Pass 1: body and feet per frame, and how far the body must sink so every foot stays in reach.

@@ -29,6 +29,8 @@ struct GaitSpec {
   double bob = 0.02;                // vertical bob amplitude, × leg length
   int bob_beats = 2;                // bobs per stride
   bool vaulting = true;             // highest at mid-stance (walks) rather than lowest (runs)
+  bool bouncing = false;            // height from the footfalls' forces, falling freely between them
+                                    // (symmetric runs: the bob is then unused for height)
   double crouch = 0;                // mean lowering of the body while moving, × leg length
   double lean_rad = 0;              // forward lean of the trunk
   double spine_flex_rad = 0;        // spine flexion/extension per stride (gallop)
@@ -40,6 +42,10 @@ struct GaitSpec {
 const std::vector<GaitSpec>& gaits_for(BodyKind kind);
 // By gait name, or by class name ("trot" on a biped gives "jog"). Throws motion::Error listing the choices.
 const GaitSpec& find_gait(BodyKind kind, const std::string& name_or_class);
+
+// The stride frequency dynamic similarity predicts at a speed, Alexander (1984): the relative
+// stride length λ/leg ≈ 2.3·Fr^0.3 across mammals, Fr = v²/(g·leg). 0 at rest.
+double similar_stride_hz(double speed_m_s, double leg_m);
 
 constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 

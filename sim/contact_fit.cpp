@@ -10,6 +10,8 @@ namespace puppetry::sim {
 
 namespace {
 
+constexpr double kLoadedShare = 0.05;  // of the force scale (the weight): below it, the feet barely bear
+
 // Root wrench residual of contact forces f_c = fn_c · (n + μ·a_c t1 + μ·b_c t2), floor normal +z.
 struct RootWrenchResidual {
   const std::vector<FloorContact>* contacts;
@@ -102,16 +104,18 @@ ContactFit fit_contact_forces(const std::vector<FloorContact>& contacts, const E
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  double largest = 0;
-  for (const auto& p : params) largest = std::max(largest, p[0]);
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (size_t c = 0; c < contacts.size(); ++c) {
     const auto& p = params[c];
     const Eigen::Vector3d force(o.friction * p[1] * p[0], o.friction * p[2] * p[0], p[0]);
     fit.forces.push_back(force);
     fit.root_residual -= contacts[c].map.topRows<6>() * force;
     fit.hinge_torque -= contacts[c].map.bottomRows(nv - 6) * force;
-    if (p[0] > 1e-3 * o.force_scale_n) fit.friction_demand = std::max(fit.friction_demand, o.friction * std::hypot(p[1], p[2]));
+    total += force;
   }
+  // The net horizontal force over the net normal: the least grip any sharing of the load needs
+  // (a lightly loaded contact's own ratio is whatever the solver left it). Nearly airborne, none.
+  if (total.z() > kLoadedShare * o.force_scale_n) fit.friction_demand = std::hypot(total.x(), total.y()) / total.z();
   return fit;
 }
 

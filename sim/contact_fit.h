@@ -36,7 +36,7 @@ struct ContactFit {
   std::vector<Eigen::Vector3d> forces;      // per contact, world
   Eigen::Matrix<double, 6, 1> root_residual;  // what the contacts leave of the root's needed force
   Eigen::VectorXd hinge_torque;             // needed hinge forces minus the contacts' share
-  double friction_demand = 0;               // largest |tangential| / normal among loaded contacts
+  double friction_demand = 0;               // |net tangential| / net normal (0 when they bear under 5 % of the scale)
 };
 
 // `needed` (nv): generalised force the motion needs (mj_inverse with constraints off).

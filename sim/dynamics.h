@@ -26,7 +26,7 @@ struct InverseDynamicsTrace {
   std::vector<double> residual_force_n;      // per frame: |root force the contacts cannot give|
   std::vector<double> residual_moment_nm;    // per frame: |root moment the contacts cannot give|
   std::vector<double> contact_force_n;       // [frame * feet + foot]: fitted contact force magnitude
-  std::vector<double> friction_demand;       // per frame: largest |tangential| / normal any foot needs (0 without contact)
+  std::vector<double> friction_demand;       // per frame: |net tangential| / net normal force of the feet (0 nearly airborne)
   std::vector<double> joint_torque_nm;       // per frame: largest |hinge torque|
   // Per frame: how far the zero-moment point of the wrench the motion needs lies outside the
   // support polygon of the soles near the floor (0 inside); NaN with none or under 20% body weight.

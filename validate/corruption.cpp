@@ -10,7 +10,7 @@ namespace puppetry::validate {
 
 const std::vector<CorruptionKind>& corruption_kinds() {
   static const std::vector<CorruptionKind> kinds = {
-      {Corruption::TooFast, "too fast", {"residual_force", "residual_moment", "torque_demand", "friction_demand"}},
+      {Corruption::TooFast, "too fast", {"residual_force", "residual_moment", "torque_demand", "friction_demand", "cadence"}},
       {Corruption::RootSliding, "root sliding", {"foot_slip", "skate_ratio"}},
       {Corruption::Sinking, "sinking", {"penetration"}},
       {Corruption::Floating, "floating", {"float"}},

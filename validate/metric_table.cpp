@@ -11,7 +11,7 @@ const std::vector<MetricSpec>& metric_table() {
   static const std::vector<MetricSpec> table = {
       {"penetration", "kinematic", "m", "95th percentile over frames of the deepest sole or joint below the floor", Grading::Above, 0.03, 0.2, Scale::None},
       {"float", "kinematic", "m", "highest the body's lowest point (soles included) stays above the floor through a whole second", Grading::Above, 0.03, 0.08, Scale::None},
-      {"foot_slip", "kinematic", "m/s", "median horizontal speed of each foot's stillest point within 2 cm of the floor", Grading::Above, 0.05, 0.35, Scale::FroudeSpeed},
+      {"foot_slip", "kinematic", "m/s", "median horizontal speed of each foot's stillest point within 2 cm (0.1·leg if less) of the floor", Grading::Above, 0.05, 0.35, Scale::FroudeSpeed},
       {"skate_ratio", "kinematic", "", "fraction of those frames in which it slides faster than 0.1·√(g·leg)", Grading::Above, 0.15, 0.85, Scale::None},
       {"jitter", "kinematic", "g·√(g/leg)", "95th percentile of the mean joint jerk (differences over about 1/60 s)", Grading::Above, 40, 150, Scale::None},
       {"joint_limits", "kinematic", "", "fraction of frames with a hinge over 2° beyond its range", Grading::Above, 0.01, 0.1, Scale::None},
@@ -28,6 +28,7 @@ const std::vector<MetricSpec>& metric_table() {
       {"stride_frequency", "gait", "Hz", "mean stride frequency of the stepping feet", Grading::Info, 0, 0, Scale::None},
       {"duty_factor", "gait", "", "mean fraction of the time each foot is down", Grading::Info, 0, 0, Scale::None},
       {"froude", "gait", "", "v²/(g·leg) from the root's mean speed along its path, leg the hip height", Grading::Info, 0, 0, Scale::None},
+      {"cadence", "gait", "", "stride frequency over the one dynamic similarity predicts at the clip's speed and leg (stride ≈ 2.3·Fr^0.3·leg): a clip played too fast steps too often", Grading::Above, 1.4, 2.0, Scale::None},
       {"relative_phase", "gait", "cycles", "RMS distance of the feet's relative phases to the nearest canonical gait", Grading::Above, 0.1, 0, Scale::None},
       {"stride_frequency_ratio", "comparison", "", "target/source stride frequency over the Froude prediction √(Ls/Lt)", Grading::Band, 1.4, 2.0, Scale::None},
       {"speed_ratio", "comparison", "", "target/source Froude number", Grading::Band, 1.4, 2.0, Scale::None},

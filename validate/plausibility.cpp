@@ -5,6 +5,7 @@
 
 #include "validate/body_metrics.h"
 #include "metrics/gait_timing.h"
+#include "models/gait.h"
 #include "validate/grading.h"
 #include "motion/fk.h"
 #include "motion/stats.h"
@@ -26,6 +27,7 @@ const Metric* ClipAnalysis::find(const std::string& id) const {
 namespace {
 
 constexpr double kG = 9.81;
+constexpr double kSlowestCadenceFroude = 0.02;  // a stroll at a third of walking speed
 
 FallContext fall_context(const sim::TrackingTrace& alone, const motion::ContactLabels& labels,
                          const sim::InverseDynamicsTrace& id, double dt) {
@@ -103,18 +105,20 @@ void kinematic_metrics(const Evidence& e, ClipAnalysis& a) {
   mark_worst(pen, depth, e.half_window);
   a.metrics.push_back(pen);
   a.metrics.push_back(float_metric(e.m, e.poses, e.spec, e.replay, e.half_window));
-  // Slip from each foot's stillest point among those within 2 cm of the floor: a sliding foot is
+  // Slip from each foot's stillest point among those near the floor: a sliding foot is
   // not labelled in contact (it is too fast), and a rolling foot turns about its heel, then its
   // toe, while the rest of it sweeps (a game rig's toe tip, far ahead of the toe, dips below the
   // floor at toe-off and moves fast there).
   const double speed_scale = std::sqrt(kG * e.leg_m);
+  // The floor band scales down for small creatures: 2 cm is a fifth of a 10 cm leg, its whole step.
+  const double near_floor_m = std::min(0.02, 0.1 * e.leg_m);
   std::vector<double> slip_speed, slip_per_frame(a.frames, 0);
   for (int k = 0; k < a.feet; ++k) {
     const std::vector<int> points = e.m.skeleton.subtree_points(e.spec.feet[k]);
     for (int f = 1; f + 1 < a.frames; ++f) {
       double v = -1;
       for (int p : points) {
-        if (e.poses.position(f, p).y() > 0.02 || e.poses.position(f - 1, p).y() > 0.02) continue;
+        if (e.poses.position(f, p).y() > near_floor_m || e.poses.position(f - 1, p).y() > near_floor_m) continue;
         const motion::Vec3 step = e.poses.position(f, p) - e.poses.position(f - 1, p);
         const double speed = std::hypot(step.x(), step.z()) / e.dt;
         v = v < 0 ? speed : std::min(v, speed);
@@ -232,7 +236,12 @@ void gait_metrics(const Evidence& e, const motion::Roles& roles, const AnalysisO
   a.metrics.push_back(grade("stride_frequency", stepping ? hz / stepping : 0));
   a.metrics.push_back(grade("duty_factor", duty));
   const double froude_leg = o.froude_leg_m > 0 ? o.froude_leg_m : e.leg_m;
-  a.metrics.push_back(grade("froude", speed * speed / (kG * froude_leg)));
+  const double froude = speed * speed / (kG * froude_leg);
+  a.metrics.push_back(grade("froude", froude));
+  // Below a slow walk the prediction means little (stepping in place, turning on the spot).
+  a.metrics.push_back(stepping && froude >= kSlowestCadenceFroude
+                          ? grade("cadence", hz / stepping / models::similar_stride_hz(speed, froude_leg))
+                          : not_applicable("cadence", stepping ? "too slow to predict" : "no stepping feet"));
   a.foot_places = metrics::foot_places(e.m, roles, e.labels.feet);
   a.phase = metrics::analyse_phase(a.contact, a.feet, e.dt, a.foot_places);
   a.metrics.push_back(!a.phase.valid || a.phase.nearest_gait.empty() ? not_applicable("relative_phase")

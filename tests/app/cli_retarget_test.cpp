@@ -153,7 +153,9 @@ TEST(CliRetarget, KinematicNearsTheProceduralTruth) {
   EXPECT_EQ(report["metrics"]["foot_slip"]["verdict"], "pass");
   EXPECT_GE(metric(report, "contact_correlation"), 0.8);
   // The pair's own dog is the truth: root-relative joint error over the frames both have, in % of
-  // the dog's rest height (eval-retarget's MPJPE; 2.4-4.3 % over its held-out pairs, 3.3 % here).
+  // the dog's rest height (eval-retarget's MPJPE). 3.3 % here until the generator's dog stopped
+  // dipping at every footfall: held smoothly under its legs' reach it walks about 3 cm lower at
+  // this speed than the kinematic method puts it, 6.5 %.
   namespace motion = puppetry::motion;
   const motion::Motion out = motion::read_bvh(tmp("truth_out.bvh"));
   const motion::Motion truth = motion::read_bvh(dir + "/" + manifest["pairs"][0]["b"]["file"].get<std::string>());
@@ -168,7 +170,7 @@ TEST(CliRetarget, KinematicNearsTheProceduralTruth) {
     for (int j = 0; j < out.joint_count(); ++j) sum += (a.position(f, j) - b.position(f, j)).norm();
   for (const motion::Vec3& p : truth.skeleton.rest_positions()) top = std::max(top, p.y());
   const double mpjpe_percent = 100 * sum / (frames * out.joint_count()) / top;
-  EXPECT_LT(mpjpe_percent, 5.0);
+  EXPECT_LT(mpjpe_percent, 7.0);
   EXPECT_GT(mpjpe_percent, 0.5) << "the truth was copied, not retargeted";
   std::printf("kinematic against the procedural truth: MPJPE %.2f %% of height\n", mpjpe_percent);
 }

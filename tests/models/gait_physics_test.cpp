@@ -117,14 +117,19 @@ TEST(MassModel, SumsToThePlanMassAndSitsNearTheBody) {
   }
 }
 
+// Six seconds of a built-in gait, with its summary.
+models::GaitResult six_seconds_of(const models::Creature& c, const std::string& gait) {
+  models::GaitOptions o;
+  o.gait = gait;
+  o.seconds = 6;
+  return models::generate_gait(c, o);
+}
+
 class JointLimits : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
 TEST_P(JointLimits, EveryGaitStaysInsideThePlan) {
   const models::Creature c = models::load_creature(GetParam().first);
-  models::GaitOptions o;
-  o.gait = GetParam().second;
-  o.seconds = 6;
-  const motion::Motion m = models::generate_gait(c, o).motion;
+  const motion::Motion m = six_seconds_of(c, GetParam().second).motion;
   for (const auto& [name, limit] : c.plan.limits) {
     const int j = c.skeleton.find(name);
     const motion::EulerOrder order = c.skeleton.joints[j].rotation_order();
@@ -152,6 +157,49 @@ std::vector<std::pair<std::string, std::string>> creature_gaits() {
 
 INSTANTIATE_TEST_SUITE_P(Builtin, JointLimits, ::testing::ValuesIn(creature_gaits()),
                          [](const auto& info) { return info.param.first + "_" + info.param.second; });
+
+// The body rises and sinks without jerks: lowered under the legs' reach along a smooth curve (a
+// moving mean over a moving minimum left a kink at every footfall, 33-80 g·√(g/leg) of jerk).
+class BodyJerk : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
+
+TEST_P(BodyJerk, StaysSmallInEveryGait) {
+  const models::Creature c = models::load_creature(GetParam().first);
+  const motion::Motion m = six_seconds_of(c, GetParam().second).motion;
+  const double h = m.frame_time_s, unit = 9.81 * std::sqrt(9.81 / c.leg_length_m);
+  double worst = 0;
+  for (int f = 2; f + 1 < m.frame_count(); ++f) {
+    const double jerk = m.translation(f + 1, 0).y() - 3 * m.translation(f, 0).y() + 3 * m.translation(f - 1, 0).y() -
+                        m.translation(f - 2, 0).y();
+    worst = std::max(worst, std::abs(jerk) / (h * h * h) / unit);
+  }
+  EXPECT_LT(worst, 12.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtin, BodyJerk, ::testing::ValuesIn(creature_gaits()),
+                         [](const auto& info) { return info.param.first + "_" + info.param.second; });
+
+// A run's and a trot's body falls freely between footfalls: in flight, the root's vertical
+// acceleration is gravity's (the legs still swing, so the centre of mass is validate's to judge).
+TEST(Bounce, InFlightTheBodyFallsAtG) {
+  for (const auto& [creature, gait] : {std::pair<const char*, const char*>{"human", "run"}, {"dog", "trot"}, {"human", "jog"}}) {
+    SCOPED_TRACE(std::string(creature) + " " + gait);
+    const models::GaitResult r = six_seconds_of(models::load_creature(creature), gait);
+    const motion::Motion& m = r.motion;
+    const double h = m.frame_time_s;
+    std::vector<double> error;
+    for (int f = 1; f + 1 < m.frame_count(); ++f) {
+      bool airborne = true;
+      for (const auto& stances : r.summary.stances_s)
+        for (const auto& [on, off] : stances) airborne = airborne && !((f - 1) * h <= off && (f + 1) * h >= on);
+      if (!airborne) continue;
+      const double accel = (m.translation(f + 1, 0).y() - 2 * m.translation(f, 0).y() + m.translation(f - 1, 0).y()) / (h * h);
+      error.push_back(std::abs(accel + 9.81));
+    }
+    ASSERT_GT(error.size(), 5u) << "no flight to judge";
+    std::sort(error.begin(), error.end());
+    EXPECT_LT(error[error.size() / 2], 1.0) << "median |a + g| in flight, m/s², over " << error.size() << " frames";
+  }
+}
 
 }  // namespace
 }  // namespace puppetry

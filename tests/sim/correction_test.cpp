@@ -85,8 +85,8 @@ TEST(Search, ReplaysFromItsOffsetsAndDoesNotDependOnTheThreads) {
   expect_replays(t, one.target_offset_rad, one.trace);
 }
 
-TEST(Search, KeepsTheTrotUpAtLeastTwiceAsLongAsPlainTracking) {
-  const Trot t(2);
+TEST(Search, KeepsTheCanterUpAtLeastTwiceAsLongAsPlainTracking) {
+  const Gait t("dog", "canter", 2);
   const sim::TrackingTrace plain = sim::track(t.model, t.motion, {}, &t.torques, &t.labels);
   ASSERT_LT(plain.survived_frames, plain.frames) << "plain tracking no longer falls: this test needs a harder clip";
   sim::SearchOptions o;

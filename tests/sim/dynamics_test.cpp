@@ -54,8 +54,9 @@ TEST(InverseDynamics, StandingNeedsNoHandOfGod) {
   }
 }
 
+// Three times too fast, a trot's flights need the body pulled down (a walk that fast has none).
 TEST(InverseDynamics, ThreeTimesTooFastNeedsFarMoreHelp) {
-  const Case c = make("dog", "walk", 6);
+  const Case c = make("dog", "trot", 6);
   motion::Motion fast = c.motion;
   fast.frame_time_s /= 3;  // the same poses in a third of the time
   const double normal = percentile_of(analyse(c, c.motion).residual_force_n, 0.9);

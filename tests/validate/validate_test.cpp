@@ -30,13 +30,15 @@ struct Subject {
   motion::Motion motion;
 };
 
-Subject dog_walk() {
+Subject dog_gait(const std::string& gait) {
   Subject s{models::load_creature("dog"), {}};
   models::GaitOptions o;
+  o.gait = gait;
   o.seconds = 6;
   s.motion = models::generate_gait(s.creature, o).motion;
   return s;
 }
+Subject dog_walk() { return dog_gait("walk"); }
 
 validate::ClipAnalysis analyse(const Subject& s, const motion::Motion& m, bool simulate = false, bool corrected = true) {
   validate::AnalysisOptions o;
@@ -69,6 +71,27 @@ TEST(Plausibility, ACleanGaitPassesTheKinematicAndDynamicChecks) {
   EXPECT_FALSE(a.fall.fell());
 }
 
+// The generator's own walks, trots and jogs pass every check short of the simulation: their feet
+// leave and meet the floor without skating, the body moves without jerks, the flights of a trot
+// or jog fall at g (each of these once warned: skate_ratio 0.21-0.30, jitter 54-72, residual force
+// 0.55-0.69 m·g).
+TEST(Plausibility, BuiltinWalksTrotsAndJogsPassWithoutTheSimulation) {
+  for (const auto& [creature, gait] : std::vector<std::pair<std::string, std::string>>{
+           {"human", "walk"}, {"human", "jog"}, {"dog", "walk"}, {"dog", "trot"}, {"hexapod", "tripod"}, {"hexapod", "wave"}}) {
+    Subject s{models::load_creature(creature), {}};
+    models::GaitOptions o;
+    o.gait = gait;
+    o.seconds = 6;
+    s.motion = models::generate_gait(s.creature, o).motion;
+    const validate::ClipAnalysis a = analyse(s, s.motion);
+    std::string flagged;
+    for (const validate::Metric& m : a.metrics) {
+      if (m.applicable && m.verdict != validate::Verdict::Pass) flagged += " " + m.id + "=" + std::to_string(m.value);
+    }
+    EXPECT_EQ(a.verdict, validate::Verdict::Pass) << creature << " " << gait << ":" << flagged;
+  }
+}
+
 TEST(Plausibility, SlidingFeetAreFootSlip) {
   const Subject s = dog_walk();
   motion::Motion m = s.motion;
@@ -88,17 +111,28 @@ TEST(Plausibility, FloatingIsFloat) {
   EXPECT_EQ(verdict_of(analyse(s, motion::translate(s.motion, motion::Vec3(0, 0.10, 0))), "float"), validate::Verdict::Fail);
 }
 
+// A trot's flights, three times as short for the same rise and fall, need several times the
+// weight pulling the body down. A walk that fast has no flight: it only steps too often for its
+// speed and needs more grip.
 TEST(Plausibility, ThreeTimesTooFastNeedsAHandOfGod) {
-  const Subject s = dog_walk();
-  motion::Motion m = s.motion;
+  const Subject trot = dog_gait("trot");
+  motion::Motion m = trot.motion;
   m.frame_time_s /= 3;
-  EXPECT_EQ(verdict_of(analyse(s, m), "residual_force"), validate::Verdict::Fail);
+  EXPECT_EQ(verdict_of(analyse(trot, m), "residual_force"), validate::Verdict::Fail);
+  const Subject walk = dog_walk();
+  m = walk.motion;
+  m.frame_time_s /= 3;
+  const validate::ClipAnalysis fast = analyse(walk, m), clean = analyse(walk, walk.motion);
+  EXPECT_EQ(verdict_of(fast, "cadence"), validate::Verdict::Warn) << fast.find("cadence")->value;
+  EXPECT_EQ(verdict_of(clean, "cadence"), validate::Verdict::Pass) << clean.find("cadence")->value;
+  // Three times the steps where the prediction grows 3^0.4 times.
+  EXPECT_NEAR(fast.find("cadence")->value / clean.find("cadence")->value, std::pow(3, 0.6), 0.01);
 }
 
 // When the unassisted rollout falls, the report says when, and what the clip asked for in the
 // half second before (recomputed here from the analysis's own traces).
 TEST(Plausibility, AFallIsExplainedByWhatTheClipAskedForBeforeIt) {
-  const Subject s = dog_walk();
+  const Subject s = dog_gait("trot");
   motion::Motion fast = s.motion;
   fast.frame_time_s /= 3;  // three times too fast: plain tracking cannot keep it up
   const validate::ClipAnalysis a = analyse(s, fast, true, false);
@@ -115,18 +149,18 @@ TEST(Plausibility, AFallIsExplainedByWhatTheClipAskedForBeforeIt) {
   }
   EXPECT_EQ(a.fall.fewest_feet_down, fewest);
   EXPECT_DOUBLE_EQ(a.fall.most_residual_force, most);
-  EXPECT_GT(most, 0.35);  // the fast walk needs a hand of God: the fall is the motion's
+  EXPECT_GT(most, 0.35);  // the fast trot needs a hand of God: the fall is the motion's
   const validate::Metric* survival = a.find("survival");
   ASSERT_NE(survival, nullptr);
   EXPECT_EQ(survival->verdict, validate::Verdict::Warn);
   EXPECT_EQ(survival->worst_end, a.fall.end);
-  const nlohmann::json j = nlohmann::json::parse(validate::report_json(a, {"fast dog walk", "dog", ""}));
+  const nlohmann::json j = nlohmann::json::parse(validate::report_json(a, {"fast dog trot", "dog", ""}));
   const double fall_s = a.survived_frames[1] * a.frame_time_s;
   EXPECT_NEAR(j["simulation"]["unassisted_fall_s"].get<double>(), fall_s, 1e-9);
   EXPECT_DOUBLE_EQ(j["simulation"]["before_the_fall"]["most_zmp_outside_m"].get<double>(), a.fall.most_zmp_outside_m);
   EXPECT_EQ(j["simulation"]["before_the_fall"]["fewest_feet_down"], fewest);
   EXPECT_NEAR(j["metrics"]["survival"]["worst_window_s"][1].get<double>(), fall_s, 1e-9);
-  const std::string html = validate::report_html(a, {"fast dog walk", "dog", ""}, fast, s.creature.roles());
+  const std::string html = validate::report_html(a, {"fast dog trot", "dog", ""}, fast, s.creature.roles());
   EXPECT_NE(html.find("in the half second before, the clip stands on as few as " + std::to_string(fewest) + " of 4 feet"),
             std::string::npos);
 }

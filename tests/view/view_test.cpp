@@ -57,12 +57,12 @@ TEST(ViewRollout, IsTheValidationsRollout) {
 
 // The report's search, through its file, replays to the same frame the search reached.
 TEST(ViewRollout, ReplaysTheReportsSearch) {
-  validate::Subject s = builtin("dog", "trot", 1.2);
+  validate::Subject s = builtin("dog", "canter", 1.2);
   validate::AnalysisOptions ao;
   ao.search = true;
   ao.froude_leg_m = s.leg_m;
   const validate::ClipAnalysis a = validate::analyse_clip(s.motion, s.spec, s.roles, ao);
-  ASSERT_TRUE(a.search.has_value()) << "plain tracking keeps a dog's trot up: no search to replay";
+  ASSERT_TRUE(a.search.has_value()) << "plain tracking keeps a dog's canter up: no search to replay";
   ASSERT_GT(a.search->frames, a.search->plain_frames);
   const std::string path = (std::filesystem::temp_directory_path() / "puppetry_view_search.bin").string();
   {
