@@ -216,6 +216,24 @@ class FootTrack {
   size_t cursor_ = 0;
 };
 
+// The mean over `half` samples either side (fewer at the ends).
+std::vector<double> moving_mean(const std::vector<double>& x, int half) {
+  const int n = static_cast<int>(x.size());
+  std::vector<double> prefix(n + 1, 0), out(n);
+  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
+  for (int i = 0; i < n; ++i) {
+    const int a = std::max(0, i - half), b = std::min(n - 1, i + half);
+    out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
+  }
+  return out;
+}
+
+std::vector<double> minus_moving_mean(std::vector<double> x, int half) {
+  const std::vector<double> mean = moving_mean(x, half);
+  for (size_t i = 0; i < x.size(); ++i) x[i] -= mean[i];
+  return x;
+}
+
 // The body's vertical bounce in a running gait, from its own footfalls: each stance pushes with a
 // half-sine force (flat-topped when it outlasts a stance of the gait), the forces are scaled to
 // carry the weight over each stride, and between stances the body falls freely (y'' = −g), as a
@@ -265,22 +283,6 @@ class Bounce {
   }
 
  private:
-  static std::vector<double> moving_mean(const std::vector<double>& x, int half) {
-    const int n = static_cast<int>(x.size());
-    std::vector<double> prefix(n + 1, 0), out(n);
-    for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
-    for (int i = 0; i < n; ++i) {
-      const int a = std::max(0, i - half), b = std::min(n - 1, i + half);
-      out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
-    }
-    return out;
-  }
-  static std::vector<double> minus_moving_mean(std::vector<double> x, int half) {
-    const std::vector<double> mean = moving_mean(x, half);
-    for (size_t i = 0; i < x.size(); ++i) x[i] -= mean[i];
-    return x;
-  }
-
   double t0_s_ = 0, step_s_ = 1;
   std::vector<double> y_;
 };
@@ -547,16 +549,7 @@ std::vector<double> smooth_below(const std::vector<double>& lift, int half) {
     for (int k = std::max(0, f - 3 * half); k <= std::min(n - 1, f + 3 * half); ++k) m = std::min(m, lift[k]);
     out[f] = m;
   }
-  for (int pass = 0; pass < 3; ++pass) {
-    std::vector<double> mean(n);
-    for (int f = 0; f < n; ++f) {
-      const int a = std::max(0, f - half), b = std::min(n - 1, f + half);
-      double sum = 0;
-      for (int k = a; k <= b; ++k) sum += out[k];
-      mean[f] = sum / (b - a + 1);
-    }
-    out = mean;
-  }
+  for (int pass = 0; pass < 3; ++pass) out = moving_mean(out, half);
   return out;
 }
 
