@@ -325,8 +325,8 @@ class Poser {
       for (int j : rig_.spine) local[j] = motion::slerp(Quat{}, q_total, 1.0 / spine_n);
     };
     if (g.stepping) {
-      const double bob_phase = 2 * kPi * g.bob_beats * (cycle - beta / 2);
-      const double rise = g.bouncing ? bounce_.at(t) : (g.vaulting ? 1 : -1) * g.bob * L * std::cos(bob_phase);
+      const double rise = g.bouncing ? bounce_.at(t)
+                                     : (g.vaulting ? 1 : -1) * g.bob * L * std::cos(2 * kPi * g.bob_beats * (cycle - beta / 2));
       offset.y() = (rise - g.crouch * L) * rf;
       if (kind == BodyKind::Biped) {
         // Toward the stance leg, hips turning with the legs, the chest turning against them.
@@ -612,7 +612,7 @@ GaitResult generate_gait(const Creature& c, const GaitOptions& o) {
   motion::Motion& m = result.motion;
   m = motion::rest_motion(c.skeleton, frames, dt);
   const int J = c.skeleton.joint_count();
-  Poser poser(c, rig, r, o, g.stepping && g.bouncing ? Bounce(tracks, -pad, o.seconds + pad, 1 / r.stride_hz, r.duty) : Bounce());
+  Poser poser(c, rig, r, o, g.bouncing ? Bounce(tracks, -pad, o.seconds + pad, 1 / r.stride_hz, r.duty) : Bounce());
   std::vector<Quat> local(J);
   std::vector<std::vector<FootState>> feet(frames, std::vector<FootState>(c.legs.size()));
   // Pass 1: body and feet per frame, and how far the body must sink so every foot stays in reach.

@@ -26,11 +26,11 @@ struct GaitSpec {
   double duty_factor = 0.6;         // default fraction of a stride each foot is down
   std::vector<double> touchdown;    // per leg (body-plan order), the phase of its touchdown, in cycles
   double step_height = 0.1;         // default swing height, × leg length
-  double bob = 0.02;                // vertical bob amplitude, × leg length
+  double bob = 0.02;                // vertical bob amplitude (unless bouncing) and a biped's sway, × leg length
   int bob_beats = 2;                // bobs per stride
-  bool vaulting = true;             // highest at mid-stance (walks) rather than lowest (runs)
-  bool bouncing = false;            // height from the footfalls' forces, falling freely between them
-                                    // (symmetric runs: the bob is then unused for height)
+  bool vaulting = true;             // highest at mid-stance (walks) rather than lowest (canter, gallop)
+  bool bouncing = false;            // symmetric runs: height from the footfalls' forces, falling freely
+                                    // between them, instead of the bob
   double crouch = 0;                // mean lowering of the body while moving, × leg length
   double lean_rad = 0;              // forward lean of the trunk
   double spine_flex_rad = 0;        // spine flexion/extension per stride (gallop)

@@ -41,10 +41,10 @@ std::vector<GaitSpec> biped_gaits() {
   walk.bob = 0.022, walk.lean_rad = 0.03, walk.arm_swing_rad = 0.30, walk.elbow_rad = 0.30;
   GaitSpec jog = named("jog", GaitClass::Trot, "jog: a slow run with short flight phases");
   jog.froude = 0.6, jog.duty_factor = 0.42, jog.touchdown = {0, 0.5}, jog.step_height = 0.14;
-  jog.bob = 0.03, jog.vaulting = false, jog.bouncing = true, jog.crouch = 0.04, jog.lean_rad = 0.08, jog.arm_swing_rad = 0.45, jog.elbow_rad = 1.2;
+  jog.bob = 0.03, jog.bouncing = true, jog.crouch = 0.04, jog.lean_rad = 0.08, jog.arm_swing_rad = 0.45, jog.elbow_rad = 1.2;
   GaitSpec run = named("run", GaitClass::Run, "run: long flight phases, the body lowest at mid-stance");
   run.froude = 1.3, run.duty_factor = 0.33, run.touchdown = {0, 0.5}, run.step_height = 0.2;
-  run.bob = 0.035, run.vaulting = false, run.bouncing = true, run.crouch = 0.06, run.lean_rad = 0.14, run.arm_swing_rad = 0.6, run.elbow_rad = 1.4;
+  run.bob = 0.035, run.bouncing = true, run.crouch = 0.06, run.lean_rad = 0.14, run.arm_swing_rad = 0.6, run.elbow_rad = 1.4;
   return {walk, jog, run, still("idle", GaitClass::Idle, "idle: standing, shifting weight and breathing"),
           still("sit", GaitClass::Sit, "sit: squat down and sit on the floor")};
 }
@@ -55,7 +55,7 @@ std::vector<GaitSpec> quadruped_gaits() {
   walk.bob = 0.01;
   GaitSpec trot = named("trot", GaitClass::Trot, "trot: diagonal pairs together");
   trot.froude = 0.5, trot.duty_factor = 0.42, trot.touchdown = {0.5, 0, 0, 0.5}, trot.step_height = 0.15;
-  trot.bob = 0.02, trot.vaulting = false, trot.bouncing = true, trot.crouch = 0.03;
+  trot.bouncing = true, trot.crouch = 0.03;
   GaitSpec canter = named("canter", GaitClass::Run, "canter, right lead: LH, then RH with LF, then RF");
   canter.froude = 1.2, canter.duty_factor = 0.4, canter.touchdown = {0.3, 0.6, 0, 0.3}, canter.step_height = 0.18;
   canter.bob = 0.03, canter.bob_beats = 1, canter.vaulting = false, canter.crouch = 0.04, canter.spine_flex_rad = 0.08;
