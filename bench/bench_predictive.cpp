@@ -4,6 +4,7 @@
 // CLI run:
 //   bench_predictive [--samples N] [--horizon S] [--replan S] [--shift M] [--turn RAD] [--step M]
 //                    [--settled C] [--budget X] [--seed N] [--threads N] [--max-root LEGS] [--capsule-soles]
+//                    [--no-balance] [--balance-hz HZ] [--swing-lead S] [--swing-stiffness X]
 //                    [--own-labels] [--trace EVERY] CLIP...
 // CLIP: creature:gait[:yaw_deg_s] (a 6 s built-in gait) or a BVH path. The corrected rollout
 // stands on every sole near the floor, as in validate (--own-labels: on the labelled ones only);
@@ -70,6 +71,10 @@ int main(int argc, char** argv) {
     else if (a == "--settled" && i + 1 < argc) po.settled_cost = std::atof(argv[++i]);
     else if (a == "--budget" && i + 1 < argc) po.budget = std::atof(argv[++i]);
     else if (a == "--max-root" && i + 1 < argc) to.max_root_error = std::atof(argv[++i]);
+    else if (a == "--no-balance") to.balance = false;
+    else if (a == "--swing-lead" && i + 1 < argc) to.swing_lead_s = std::atof(argv[++i]);
+    else if (a == "--swing-stiffness" && i + 1 < argc) to.swing_stiffness = std::atof(argv[++i]);
+    else if (a == "--balance-hz" && i + 1 < argc) to.balance_hz = std::atof(argv[++i]);
     else if (a[0] == '-') return std::fprintf(stderr, "bench_predictive: unknown option %s\n", a.c_str()), 2;
     else clips.push_back(a);
   }
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
     motion::ContactLabels labels = motion::label_contacts(s.motion, s.roles);
     const sim::InverseDynamicsTrace id = sim::inverse_dynamics(model, s.motion, labels);
     auto t0 = std::chrono::steady_clock::now();
-    const sim::TrackingTrace plain = sim::track(model, s.motion, {}, &id.hinge_torque_nm, &labels);
+    const sim::TrackingTrace plain = sim::track(model, s.motion, to, &id.hinge_torque_nm, &labels);
     const motion::ContactLabels support_labels = sim::support_labels(labels, sim::kinematic_replay(model, s.motion), 0.03);
     const sim::InverseDynamicsTrace support_id = sim::inverse_dynamics(model, s.motion, support_labels);
     const double plain_s = since(t0);

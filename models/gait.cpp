@@ -169,8 +169,9 @@ double swing_fold(double s) {
   return w * w;
 }
 
-// Sitting down: 0 standing (the first half second), 1 seated (two seconds later).
-double sit_progress(double t_s) { return smoothstep((t_s - 0.5) / 2.0); }
+// Sitting down: 0 standing (the first half second), 1 seated (three seconds later). Over two
+// seconds a biped's seat met the floor at 0.9 m/s and the simulated body rolled over backwards.
+double sit_progress(double t_s) { return smoothstep((t_s - 0.5) / 3.0); }
 
 // Where a foot is at time t: planted, or on its swing arc between two stances.
 struct FootState {
@@ -506,14 +507,15 @@ class Poser {
     const double squat = smoothstep(s / 0.6), seat = smoothstep((s - 0.6) / 0.4);
     const double seat_height = c_.plan.segment_radius_m(c_.skeleton.joints[0].name) + 0.02;
     offset.y() = lerp(0, 0.55 * y0 - y0, squat) + lerp(0, seat_height - 0.55 * y0, seat);
-    offset.z() = -0.15 * r_.leg_m * squat - 0.5 * r_.leg_m * seat;
+    // Seated just behind the heels, knees up: the body's weight between its seat and its feet.
+    offset.z() = -0.15 * r_.leg_m * squat - 0.12 * r_.leg_m * seat;
     const double lean = std::isnan(lean_rad) ? lerp(0, 0.9, squat) - 0.55 * seat : lean_rad;
     p.trunk_lean_rad = lean;
     for (int j : rig_.spine) local[j] = rot_x(lean / std::max<size_t>(1, rig_.spine.size()));
-    pitch = 0.35 * squat - 0.5 * seat;  // the pelvis tilts back once seated
+    pitch = 0.35 * squat - 0.7 * seat;  // the pelvis tilts back once seated
     for (size_t a = 0; a < rig_.arms.size(); ++a) {
-      // Reaching forward for balance, then resting forward over the knees.
-      local[rig_.arms[a].first] = motion::mul(rot_z(rig_.arm_side[a] * 0.1), rot_x(-1.5 * squat + 0.2 * seat));
+      // Reaching forward for balance, then raised over the knees (the leaning trunk took the hands to the floor).
+      local[rig_.arms[a].first] = motion::mul(rot_z(rig_.arm_side[a] * 0.1), rot_x(-1.5 * squat - 1.0 * seat));
       local[rig_.arms[a].second] = rot_x(-0.3 - 0.4 * seat);
     }
   }
@@ -555,10 +557,11 @@ std::vector<double> smooth_below(const std::vector<double>& lift, int half) {
 
 // A squatting biped leans its trunk forward just enough to keep its centre of mass over its
 // feet, away from heel and toe (bisection: more lean, further forward); once it sits, the lean
-// relaxes to the seated one.
+// becomes the seated one, the trunk over the knees (leaning back to 0.35 rad, the body rolled over
+// its seat).
 double balanced_trunk_lean(Poser& poser, const MassModel& mass, const Rig& rig, double t, const BodyPath& path,
                            const std::vector<FootState>& feet, std::vector<Quat>& local) {
-  const double seat = smoothstep((sit_progress(t) - 0.6) / 0.4), seated_lean = 0.35;
+  const double seat = smoothstep((sit_progress(t) - 0.6) / 0.4), seated_lean = 1.2;
   if (seat >= 1) return seated_lean;
   const double heading = path.heading_rad(t);
   const Vec3 forward(std::sin(heading), 0, std::cos(heading));
@@ -584,7 +587,8 @@ double balanced_trunk_lean(Poser& poser, const MassModel& mass, const Rig& rig, 
     }
     lean = 0.5 * (a + b);
   }
-  return lerp(lean, seated_lean, seat);
+  // Balanced until the seat nearly touches the floor: leaning back earlier tips the body over backwards.
+  return lerp(lean, seated_lean, smoothstep((seat - 0.8) / 0.2));
 }
 
 }  // namespace
