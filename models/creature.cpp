@@ -133,6 +133,11 @@ LegPlan parse_leg(const TomlReader& r, const toml::table& t, const std::string& 
     if (!(deg >= 0 && deg <= 150)) throw Error(r.where(*n, key + ".swing_flex_deg") + ": must be in [0, 150] degrees");
     leg.swing_flex_rad = deg * motion::kDegToRad;
   }
+  if (const toml::node* n = t.get("heel_rise_deg")) {
+    const double deg = r.number(*n, key + ".heel_rise_deg");
+    if (!(deg >= 0 && deg <= 90)) throw Error(r.where(*n, key + ".heel_rise_deg") + ": must be in [0, 90] degrees");
+    leg.heel_rise_rad = deg * motion::kDegToRad;
+  }
   return leg;
 }
 

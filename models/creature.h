@@ -36,6 +36,7 @@ struct LegPlan {
   motion::Side side = motion::Side::Left;
   double max_extension = 0.97;      // fraction of the leg's full reach it may use
   double swing_flex_rad = 0;        // two-bone legs: how far the foot folds back at mid-swing
+  double heel_rise_rad = 0;         // two-bone legs: how far the foot pivots up on its toe by lift-off (push-off)
 };
 
 // Joint range in degrees about the joint's local x, y and z axes (applied as MuJoCo hinge ranges).

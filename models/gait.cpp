@@ -179,7 +179,18 @@ struct FootState {
   double yaw_rad = 0;
   bool planted = true;
   double swing = 0;            // progress through the swing, 0 … 1 (0 while planted)
+  double heel = 0;             // planted: how far the heel has risen toward lift-off, 0 … 1
 };
+
+// How far a foot is pitched heel-up: rising on its toe at the end of a walking stance (the push-off;
+// a flat foot leaving the floor dragged its toe, and the simulated human fell twice as soon), then
+// folding back through the swing (what it rose to eases out by mid-swing). Not in running gaits:
+// their short stances flicked the heel, and the run fell sooner.
+double foot_pitch_rad(const LegPlan& leg, const FootState& f, bool bouncing) {
+  const double rise = bouncing ? 0 : leg.heel_rise_rad;
+  if (f.planted) return rise * f.heel;
+  return std::max(leg.swing_flex_rad * swing_fold(f.swing), rise * (1 - smoothstep(f.swing / 0.5)));
+}
 
 class FootTrack {
  public:
@@ -189,7 +200,12 @@ class FootTrack {
   FootState at(double t) {
     while (cursor_ + 1 < stances_.size() && stances_[cursor_ + 1].on_s <= t) ++cursor_;
     const Stance& a = stances_[cursor_];
-    if (t <= a.off_s || cursor_ + 1 >= stances_.size()) return {a.plant, a.yaw_rad, true};
+    if (cursor_ + 1 >= stances_.size()) return {a.plant, a.yaw_rad, true};
+    if (t <= a.off_s) {
+      // The heel rises over the stance's last third (a quarter second at most) for the push-off.
+      const double rise_s = std::min(0.35 * (a.off_s - a.on_s), 0.25);
+      return {a.plant, a.yaw_rad, true, 0, rise_s > 0 ? smoothstep((t - (a.off_s - rise_s)) / rise_s) : 0};
+    }
     const Stance& b = stances_[cursor_ + 1];
     const double s = (t - a.off_s) / (b.on_s - a.off_s);
     // Part linear, so the foot leaves and lands with some speed, as real feet do (and contact
@@ -398,7 +414,7 @@ class Poser {
         // A swinging foot folds back (a dog's carpus, a foot after toe-off) and unfolds to land;
         // the ankle moves so the foot's lowest point keeps to the planned arc.
         const Quat level = rot_y(f.yaw_rad);
-        in.foot_world = motion::mul(level, rot_x(c_.plan.legs[leg].swing_flex_rad * swing_fold(f.swing)));
+        in.foot_world = motion::mul(level, rot_x(foot_pitch_rad(c_.plan.legs[leg], f, r_.spec->bouncing)));
         const Vec3& toe = rig_.toe_from_anchor[leg];
         in.target = f.ground + Vec3(0, rig_.anchor_height[leg], 0) + motion::rotate(level, toe) - motion::rotate(in.foot_world, toe);
         if (c_.plan.legs[leg].ik == LegIk::Pantograph && p.sit > 0 && c_.plan.legs[leg].role == motion::Role::Hindlimb) {

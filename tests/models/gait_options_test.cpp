@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "gait_checks.h"
 #include "models/creature.h"
 #include "models/gait.h"
 #include "motion/bvh.h"
@@ -27,7 +28,8 @@ double commanded_stance_slip(const models::Creature& c, const models::GaitResult
     for (const auto& [on, off] : r.summary.stances_s[i]) {
       const int first = static_cast<int>(std::ceil(on * fps - 1e-9)), last = static_cast<int>(std::floor(off * fps + 1e-9));
       for (int f = first; f <= last && f < r.motion.frame_count(); ++f) {
-        worst = std::max(worst, (poses.position(f, c.legs[i].tip) - poses.position(first, c.legs[i].tip)).norm());
+        const int p = test::standing_point(c, static_cast<int>(i));
+        worst = std::max(worst, (poses.position(f, p) - poses.position(first, p)).norm());
       }
     }
   }

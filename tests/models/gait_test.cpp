@@ -38,7 +38,7 @@ class EveryGait : public ::testing::TestWithParam<Case> {
 };
 
 // The generator's own promise, at the default 60 fps: through the commanded stances the foot does
-// not move, nothing is under the floor, every planted foot is within reach.
+// not move where it stands, nothing is under the floor, every planted foot is within reach.
 TEST_P(EveryGait, HoldsPlantedFeetStillAndStaysAboveTheFloor) {
   const Case& tc = GetParam();
   const models::Creature c = models::load_creature(tc.creature);
@@ -54,7 +54,8 @@ TEST_P(EveryGait, HoldsPlantedFeetStillAndStaysAboveTheFloor) {
     for (const auto& [on, off] : r.summary.stances_s[i]) {
       const int first = static_cast<int>(std::ceil(on * 60 - 1e-9)), last = static_cast<int>(std::floor(off * 60 + 1e-9));
       for (int f = first; f <= last && f < m.frame_count(); ++f) {
-        worst = std::max(worst, (poses.position(f, c.legs[i].tip) - poses.position(first, c.legs[i].tip)).norm());
+        const int p = test::standing_point(c, static_cast<int>(i));
+        worst = std::max(worst, (poses.position(f, p) - poses.position(first, p)).norm());
       }
     }
     EXPECT_LE(worst, 0.001) << c.plan.legs[i].name;
@@ -83,6 +84,34 @@ TEST_P(EveryGait, ContactLabelsShowNoSlipAndTheRequestedTiming) {
     EXPECT_NEAR(limb.stride_hz, r.summary.stride_hz, 0.05 * r.summary.stride_hz);
     EXPECT_NEAR(limb.duty_factor, r.summary.duty_factor, 0.05 * r.summary.duty_factor);
   }
+}
+
+// How far each leg's ankle rises over the last part of its stances (not the last): the push-off.
+double heel_rise_m(const std::string& gait) {
+  const models::Creature c = models::load_creature("human");
+  models::GaitOptions o;
+  o.gait = gait;
+  o.seconds = 6;
+  const models::GaitResult r = models::generate_gait(c, o);
+  const motion::Poses poses = motion::forward_kinematics(r.motion);
+  double least = 1e9;
+  for (size_t i = 0; i < c.legs.size(); ++i) {
+    const auto& stances = r.summary.stances_s[i];
+    for (size_t k = 0; k + 1 < stances.size(); ++k) {
+      const int first = static_cast<int>(std::ceil(stances[k].first * 60)), last = static_cast<int>(std::floor(stances[k].second * 60));
+      if (first <= 0 || last >= r.motion.frame_count()) continue;  // cut by the clip's ends
+      const int ankle = c.legs[i].joints[2];
+      least = std::min(least, poses.position(last, ankle).y() - poses.position((first + last) / 2, ankle).y());
+    }
+  }
+  return least;
+}
+
+// A walking human pushes off from its toes: the heel rises before the foot leaves (the toe stays
+// put: EveryGait above). A running one lands and leaves on a level foot.
+TEST(HumanGait, WalkingRisesOnTheToesBeforeLiftOffRunningDoesNot) {
+  EXPECT_GT(heel_rise_m("walk"), 0.03);
+  EXPECT_LT(std::abs(heel_rise_m("run")), 0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(Builtin, EveryGait, ::testing::ValuesIn(all_cases()), [](const auto& info) {
