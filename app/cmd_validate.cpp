@@ -42,19 +42,29 @@ validate::Subject load_subject(const std::string& input, const std::string& give
 
 namespace {
 
-// The report's contact sheet: eight moments of the simulated body (plain tracking) with the clip as
-// its ghost and the source beside; the clip alone on its body without the rollouts.
-void add_sheet(validate::ReportInfo& info, const validate::Subject& target, std::unique_ptr<validate::Subject> source, bool simulate) {
+// The report's contact sheet: eight moments of the simulated body with the clip as its ghost and
+// the source beside; the clip alone on its body without the rollouts. The body is the unassisted
+// rollout the verdict judged: with its corrections when plain tracking fell (a sheet of plain
+// tracking showed a fall the report's survival did not have).
+void add_sheet(validate::ReportInfo& info, const validate::Subject& target, std::unique_ptr<validate::Subject> source, bool simulate,
+               const validate::SearchOutcome* search) {
   try {
     view::OffscreenGl gl;
     const bool beside = source != nullptr;
-    const view::Stage stage = view::make_stage(target, std::move(source), "");
+    view::Stage stage = view::make_stage(target, std::move(source), "");
     view::RenderOptions ro;
     ro.width = 320, ro.height = 240;
     ro.overlays.simulated = simulate;
+    std::string body = "The simulated body (plain tracking, no help)";
+    if (simulate && search && search->plain_frames < target.motion.frame_count()) {
+      view::add_search(*stage.target, search->target_offset_rad, target.motion.frame_count(), search->nu, "the validation's " + search->controller);
+      ro.rollout = view::RolloutMode::Search;
+      char fell[32];
+      std::snprintf(fell, sizeof fell, "%.2f", search->plain_frames * target.motion.frame_time_s);
+      body = "The simulated body (its own actuators, with " + search->controller + "'s corrections; plain tracking fell at " + fell + " s)";
+    }
     info.sheet_png = view::png_bytes(view::render_sheet(stage, ro, 8, 4));
-    info.sheet_caption = std::string(simulate ? "The simulated body (plain tracking, no help) with the clip as a blue ghost over it"
-                                              : "The clip on its body (no rollouts: --no-sim)") +
+    info.sheet_caption = std::string(simulate ? body + " with the clip as a blue ghost over it" : "The clip on its body (no rollouts: --no-sim)") +
                          (beside ? ", the source in green beside it" : "") +
                          "; orange discs: the feet its labels put down; eight moments from the first frame to the last.";
   } catch (const view::Unavailable& e) {
@@ -122,7 +132,7 @@ validate::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string
     motion::write_file_atomic((fs::path(out_dir) / "search_offsets.bin").string(), validate::search_offsets_file(*a.search));
   }
   if (!o.no_sheet) {
-    add_sheet(info, target, std::move(source), !o.no_sim);
+    add_sheet(info, target, std::move(source), !o.no_sim, a.search ? &*a.search : nullptr);
     if (!info.sheet_png.empty()) motion::write_file_atomic((fs::path(out_dir) / "sheet.png").string(), info.sheet_png);
     if (!info.sheet_missing.empty()) std::fprintf(stderr, "%s: no contact sheet: %s\n", input.c_str(), info.sheet_missing.c_str());
   }

@@ -140,6 +140,8 @@ TEST(CliRender, AReportShowsTheBody) {
   EXPECT_NE(html.find("<h2>The body</h2>"), std::string::npos);
   EXPECT_NE(html.find("src=\"data:image/png;base64,"), std::string::npos) << "the sheet inside the page, one file";
   EXPECT_NE(html.find("the source in green beside it"), std::string::npos);
+  // Plain tracking drops the human's walk; the sheet shows the rollout the verdict judged.
+  EXPECT_NE(html.find("with predictive sampling's corrections; plain tracking fell at"), std::string::npos);
   EXPECT_EQ(png_size(dir + "/sheet.png"), std::make_pair(4 * 320 + 3 * 2, 2 * 240 + 2));
   fs::remove_all(dir);
 }
