@@ -87,13 +87,7 @@ Rig make_rig(const Creature& c) {
     rig.neutral.push_back(Vec3(anchor.x() - rest[0].x(), 0, anchor.z() - rest[0].z()));
     rig.anchor_height.push_back(anchor.y());
     Vec3 toe = anchor;
-    std::vector<int> below = {c.legs[i].tip};
-    for (size_t k = 0; k < below.size(); ++k) {
-      if (below[k] >= s.joint_count()) continue;
-      for (int child : s.children(below[k])) below.push_back(child);
-      for (int e : s.end_sites_of(below[k])) below.push_back(s.joint_count() + e);
-    }
-    for (int p : below) toe = rest[p].y() < toe.y() ? rest[p] : toe;
+    for (int p : s.subtree_points(c.legs[i].tip)) toe = rest[p].y() < toe.y() ? rest[p] : toe;
     rig.toe_from_anchor.push_back(toe - anchor);
     rig.leg_of_joint[c.legs[i].joints[0]] = static_cast<int>(i);
     if (c.plan.legs[i].ik != LegIk::TwoBone && c.legs[i].tip < s.joint_count()) rig.leg_of_tip[c.legs[i].tip] = static_cast<int>(i);

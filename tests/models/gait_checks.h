@@ -12,14 +12,8 @@ namespace puppetry::test {
 // The point a leg stands on: the lowest, in the rest pose, of its tip and what hangs below it (a
 // human's toe, about which its heel rises).
 inline int standing_point(const models::Creature& c, int leg) {
-  const motion::Skeleton& s = c.skeleton;
-  const std::vector<motion::Vec3> rest = s.rest_positions();
-  std::vector<int> below = {c.legs[leg].tip};
-  for (size_t k = 0; k < below.size(); ++k) {
-    if (below[k] >= s.joint_count()) continue;
-    for (int child : s.children(below[k])) below.push_back(child);
-    for (int e : s.end_sites_of(below[k])) below.push_back(s.joint_count() + e);
-  }
+  const std::vector<motion::Vec3> rest = c.skeleton.rest_positions();
+  const std::vector<int> below = c.skeleton.subtree_points(c.legs[leg].tip);
   int lowest = below[0];
   for (int p : below) lowest = rest[p].y() < rest[lowest].y() ? p : lowest;
   return lowest;

@@ -25,10 +25,10 @@ double commanded_stance_slip(const models::Creature& c, const models::GaitResult
   const double fps = r.summary.fps;
   double worst = 0;
   for (size_t i = 0; i < c.legs.size(); ++i) {
+    const int p = test::standing_point(c, static_cast<int>(i));
     for (const auto& [on, off] : r.summary.stances_s[i]) {
       const int first = static_cast<int>(std::ceil(on * fps - 1e-9)), last = static_cast<int>(std::floor(off * fps + 1e-9));
       for (int f = first; f <= last && f < r.motion.frame_count(); ++f) {
-        const int p = test::standing_point(c, static_cast<int>(i));
         worst = std::max(worst, (poses.position(f, p) - poses.position(first, p)).norm());
       }
     }

@@ -50,11 +50,11 @@ TEST_P(EveryGait, HoldsPlantedFeetStillAndStaysAboveTheFloor) {
   EXPECT_GE(test::lowest_point_m(m), -0.001);
   const motion::Poses poses = motion::forward_kinematics(m);
   for (size_t i = 0; i < c.legs.size(); ++i) {
+    const int p = test::standing_point(c, static_cast<int>(i));
     double worst = 0;
     for (const auto& [on, off] : r.summary.stances_s[i]) {
       const int first = static_cast<int>(std::ceil(on * 60 - 1e-9)), last = static_cast<int>(std::floor(off * 60 + 1e-9));
       for (int f = first; f <= last && f < m.frame_count(); ++f) {
-        const int p = test::standing_point(c, static_cast<int>(i));
         worst = std::max(worst, (poses.position(f, p) - poses.position(first, p)).norm());
       }
     }
