@@ -5,10 +5,11 @@
 //   bench_predictive [--samples N] [--horizon S] [--replan S] [--shift M] [--turn RAD] [--step M]
 //                    [--settled C] [--budget X] [--seed N] [--threads N] [--max-root LEGS] [--capsule-soles]
 //                    [--no-balance] [--balance-hz HZ] [--swing-lead S] [--swing-stiffness X]
-//                    [--own-labels] [--trace EVERY] CLIP...
+//                    [--own-labels] [--no-shift] [--trace EVERY] CLIP...
 // CLIP: creature:gait[:yaw_deg_s] (a 6 s built-in gait) or a BVH path. The corrected rollout
 // stands on every sole near the floor, as in validate (--own-labels: on the labelled ones only);
-// --trace prints it every EVERY frames.
+// --trace prints it every EVERY frames. Both track the clip moved over its feet as validate does
+// (validate::rollout_reference; --no-shift: the clip as it is).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +27,7 @@
 #include "sim/replay.h"
 #include "sim/support.h"
 #include "sim/tracking.h"
+#include "validate/plausibility.h"
 #include "validate/subject.h"
 
 using namespace puppetry;
@@ -52,7 +54,7 @@ double since(std::chrono::steady_clock::time_point t0) {
 int main(int argc, char** argv) {
   sim::PredictiveOptions po;
   std::vector<std::string> clips;
-  bool box_soles = true, support = true;
+  bool box_soles = true, support = true, shift = true;
   int trace_every = 0;
   sim::TrackingOptions to;
   for (int i = 1; i < argc; ++i) {
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
     else if (a == "--capsule-soles") box_soles = false;
     else if (a == "--trace" && i + 1 < argc) trace_every = std::atoi(argv[++i]);
     else if (a == "--own-labels") support = false;
+    else if (a == "--no-shift") shift = false;
     else if (a == "--settled" && i + 1 < argc) po.settled_cost = std::atof(argv[++i]);
     else if (a == "--budget" && i + 1 < argc) po.budget = std::atof(argv[++i]);
     else if (a == "--max-root" && i + 1 < argc) to.max_root_error = std::atof(argv[++i]);
@@ -86,14 +89,18 @@ int main(int argc, char** argv) {
     mo.box_soles = box_soles;
     const sim::Creature model = sim::Creature::build(s.spec, mo);
     motion::ContactLabels labels = motion::label_contacts(s.motion, s.roles);
-    const sim::InverseDynamicsTrace id = sim::inverse_dynamics(model, s.motion, labels);
+    const sim::InverseDynamicsTrace clip_id = sim::inverse_dynamics(model, s.motion, labels);
+    validate::RolloutReference ref{{s.motion, {}, 0, 0, 0}, clip_id};
+    if (shift) ref = validate::rollout_reference(model, s.motion, labels, clip_id);
+    const motion::Motion& tracked = ref.shift.motion;
+    const sim::InverseDynamicsTrace& id = ref.id;
     auto t0 = std::chrono::steady_clock::now();
-    const sim::TrackingTrace plain = sim::track(model, s.motion, to, &id.hinge_torque_nm, &labels);
-    const motion::ContactLabels support_labels = sim::support_labels(labels, sim::kinematic_replay(model, s.motion), 0.03);
-    const sim::InverseDynamicsTrace support_id = sim::inverse_dynamics(model, s.motion, support_labels);
+    const sim::TrackingTrace plain = sim::track(model, tracked, to, &id.hinge_torque_nm, &labels);
+    const motion::ContactLabels support_labels = sim::support_labels(labels, sim::kinematic_replay(model, tracked), 0.03);
+    const sim::InverseDynamicsTrace support_id = sim::inverse_dynamics(model, tracked, support_labels);
     const double plain_s = since(t0);
     t0 = std::chrono::steady_clock::now();
-    const sim::PredictiveSummary p = sim::predictive_tracking(model, s.motion, to, support ? &support_id.hinge_torque_nm : &id.hinge_torque_nm,
+    const sim::PredictiveSummary p = sim::predictive_tracking(model, tracked, to, support ? &support_id.hinge_torque_nm : &id.hinge_torque_nm,
                                                                  support ? &support_labels : &labels, po);
     std::printf("| %s | %d | %d | %.2f | %d | %.2f | %s | %ld rollouts, %d back |\n", clip.c_str(), plain.frames, plain.survived_frames, plain_s,
                 p.trace.survived_frames, since(t0), p.trace.failure.c_str(), p.rollouts, p.backtracks);

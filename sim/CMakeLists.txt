@@ -1,6 +1,6 @@
 find_package(mujoco REQUIRED)
 find_package(Ceres REQUIRED)
-add_library(puppetry_sim contact_fit.cpp dynamics.cpp model.cpp predictive.cpp replay.cpp search.cpp support.cpp tracking.cpp)
+add_library(puppetry_sim contact_fit.cpp dynamics.cpp model.cpp predictive.cpp replay.cpp search.cpp support.cpp support_shift.cpp tracking.cpp)
 add_library(puppetry::sim ALIAS puppetry_sim)
 set_target_properties(puppetry_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME puppetry_sim)
 target_include_directories(puppetry_sim PUBLIC

@@ -177,12 +177,17 @@ void dynamic_metrics(const Evidence& e, ClipAnalysis& a) {
 
 // Simulation: with the root assist (how much help) and without (does it stay up).
 void simulation_metrics(const Evidence& e, const AnalysisOptions& o, ClipAnalysis& a) {
+  const RolloutReference ref = rollout_reference(e.model, e.m, e.labels, e.id);
+  const motion::Motion& tracked = ref.shift.motion;
+  a.support_shift_m = ref.shift.largest_shift_m;
+  a.support_shift_frames = ref.shift.shifted_frames;
   sim::TrackingOptions assisted;
   assisted.assist = true;
-  const sim::TrackingTrace helped = sim::track(e.model, e.m, assisted, &e.id.hinge_torque_nm, &e.labels);
-  sim::TrackingTrace alone = sim::track(e.model, e.m, {}, &e.id.hinge_torque_nm, &e.labels);
+  const sim::TrackingTrace helped = sim::track(e.model, tracked, assisted, &ref.id.hinge_torque_nm, &e.labels);
+  sim::TrackingTrace alone = sim::track(e.model, tracked, {}, &ref.id.hinge_torque_nm, &e.labels);
   if ((o.search || o.predictive) && !alone.failure.empty()) {
-    SearchedRollout searched = corrected_rollout(e.model, e.m, e.labels, e.replay, o, alone);
+    const sim::ReplayTrace replay = ref.shift.shifted_frames ? sim::kinematic_replay(e.model, tracked) : e.replay;
+    SearchedRollout searched = corrected_rollout(e.model, tracked, e.labels, replay, o, alone);
     // Kept where it gets further: it stands on other soles, so it can do worse than plain tracking.
     if (searched.frames > alone.survived_frames) {
       alone = std::move(searched.trace);
@@ -249,6 +254,13 @@ void gait_metrics(const Evidence& e, const motion::Roles& roles, const AnalysisO
 }
 
 }  // namespace
+
+RolloutReference rollout_reference(const sim::Creature& model, const motion::Motion& m, const motion::ContactLabels& labels,
+                                   const sim::InverseDynamicsTrace& id) {
+  RolloutReference r{sim::shift_over_support(m, labels, id, id.leg_length_m), {}};
+  r.id = r.shift.shifted_frames ? sim::inverse_dynamics(model, r.shift.motion, labels) : id;
+  return r;
+}
 
 ClipAnalysis analyse_clip(const motion::Motion& m, const models::BodySpec& spec, const motion::Roles& roles,
                           const AnalysisOptions& o) {

@@ -10,8 +10,11 @@
 #include "motion/contacts.h"
 #include "motion/motion.h"
 #include "motion/roles.h"
+#include "sim/dynamics.h"
+#include "sim/model.h"
 #include "sim/predictive.h"
 #include "sim/search.h"
+#include "sim/support_shift.h"
 
 namespace puppetry::validate {
 
@@ -78,6 +81,8 @@ struct ClipAnalysis {
   std::string failure;                     // why the unassisted rollout ended
   FallContext fall;
   std::optional<SearchOutcome> search;
+  double support_shift_m = 0;              // how far the rollouts' reference was moved over its feet (RolloutReference)
+  int support_shift_frames = 0;
   const Metric* find(const std::string& id) const;
 };
 
@@ -96,6 +101,17 @@ struct AnalysisOptions {
   // 0: the mean limb length of the feet.
   double froude_leg_m = 0;
 };
+
+// What the simulated rollouts track: the clip moved over its feet where it stands on three or more
+// and its zero-moment point lies off them (sim/support_shift.h), and that motion's inverse dynamics
+// (with the clip's labels) as their feed-forward. The metrics of the clip itself are the clip's.
+// The viewer replays the same rollouts from the same reference.
+struct RolloutReference {
+  sim::SupportShift shift;       // shift.motion is what is tracked
+  sim::InverseDynamicsTrace id;  // of shift.motion (a copy of the clip's when nothing moved)
+};
+RolloutReference rollout_reference(const sim::Creature& model, const motion::Motion& motion, const motion::ContactLabels& labels,
+                                   const sim::InverseDynamicsTrace& id);
 
 // `motion` canonical (normalise()), `spec` its body (models::body_spec), `roles` its roles with one
 // foot per foot of the spec, in order.

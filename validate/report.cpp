@@ -148,7 +148,8 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
   j["metrics"] = metrics;
   if (!a.survived_frames.empty()) {
     j["simulation"] = {{"assisted_frames", a.survived_frames[0]}, {"unassisted_frames", a.survived_frames[1]},
-                       {"unassisted_failure", a.failure}};
+                       {"unassisted_failure", a.failure},
+                       {"support_shift_m", a.support_shift_m}, {"support_shift_frames", a.support_shift_frames}};
     if (a.fall.fell()) {
       j["simulation"]["unassisted_fall_s"] = a.fall.end * a.frame_time_s;
       j["simulation"]["before_the_fall"] = {{"window_s", {a.fall.begin * a.frame_time_s, a.fall.end * a.frame_time_s}},
@@ -201,6 +202,10 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
            std::to_string(a.fall.fewest_feet_down) + " of " + std::to_string(a.feet) + " feet, needs up to " +
            fmt(a.fall.most_residual_force, "%.2f") + " m·g of outside force and puts its zero-moment point up to " +
            fmt_cm(a.fall.most_zmp_outside_m) + " off its support)";
+    }
+    if (a.support_shift_frames > 0) {
+      h += " · the rollouts track the clip moved up to " + fmt_cm(a.support_shift_m) + " over its feet on " +
+           std::to_string(a.support_shift_frames) + " frames, where the body's zero-moment point left them";
     }
   }
   h += "</p>\n<table><tr><th>metric</th><th>value</th><th>unit</th><th>warn</th><th>fail</th><th>source</th>"

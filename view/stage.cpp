@@ -28,6 +28,9 @@ std::unique_ptr<Figure> make_figure(validate::Subject subject) {
   fig->labels = motion::label_contacts(m, fig->subject.roles);
   fig->qpos = models::motion_qpos(m, fig->creature.mjcf);
   fig->dynamics = sim::inverse_dynamics(fig->creature, m, fig->labels);
+  validate::RolloutReference reference = validate::rollout_reference(fig->creature, m, fig->labels, fig->dynamics);
+  fig->tracked = std::move(reference.shift.motion);
+  fig->tracked_torque_nm = std::move(reference.id.hinge_torque_nm);
   const mjModel* model = fig->creature.model.get();
   sim::DataPtr d(mj_makeData(model));
   fig->com_m.resize(static_cast<size_t>(m.frame_count()) * 3);
@@ -46,9 +49,9 @@ void add_search(Figure& fig, std::vector<double> offsets_rad, int frames, int nu
                         " actuators are not this clip's " + std::to_string(fig.frames()) + " × " + std::to_string(fig.creature.model->nu));
   }
   // As validate's search ran: it may stand on every sole near the floor, with the inverse dynamics of those.
-  fig.search_support = sim::support_labels(fig.labels, sim::kinematic_replay(fig.creature, fig.subject.motion),
+  fig.search_support = sim::support_labels(fig.labels, sim::kinematic_replay(fig.creature, fig.tracked),
                                            validate::AnalysisOptions{}.support_height_m);
-  fig.search_torque_nm = sim::inverse_dynamics(fig.creature, fig.subject.motion, fig.search_support).hinge_torque_nm;
+  fig.search_torque_nm = sim::inverse_dynamics(fig.creature, fig.tracked, fig.search_support).hinge_torque_nm;
   fig.search_offset_rad = std::move(offsets_rad);
 }
 
@@ -72,8 +75,8 @@ Rollout::Rollout(const Figure& figure, RolloutMode mode)
     : figure_(figure),
       mode_(mode),
       options_(tracking_options(mode)),
-      tracker_(checked(figure, mode).creature, figure.subject.motion, options_,
-               mode == RolloutMode::Search ? &figure.search_torque_nm : &figure.dynamics.hinge_torque_nm,
+      tracker_(checked(figure, mode).creature, figure.tracked, options_,
+               mode == RolloutMode::Search ? &figure.search_torque_nm : &figure.tracked_torque_nm,
                mode == RolloutMode::Search ? &figure.search_support : &figure.labels),
       live_(tracker_.start()) {
   feet_ = static_cast<int>(figure.creature.sole_site.size());

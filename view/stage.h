@@ -22,7 +22,11 @@ struct Figure {
   motion::ContactLabels labels;  // one foot per sole of the creature, in order
   std::vector<double> qpos;      // the clip on the model: the kinematic target
   std::vector<double> com_m;     // the target's centre of mass
-  sim::InverseDynamicsTrace dynamics;  // with the labels: the rollout's feed-forward, the ZMP, the support polygon
+  sim::InverseDynamicsTrace dynamics;  // with the labels: the ZMP, the support polygon
+  // What the rollouts track, as validate's do (validate::rollout_reference): the clip moved over
+  // its feet where it needed it, and that motion's feed-forward.
+  motion::Motion tracked;
+  std::vector<double> tracked_torque_nm;
   // The validation's search, when a report has it (add_search): its servo-target offsets
   // [frame * nu + actuator], and the support labels and feed-forward it ran with.
   std::vector<double> search_offset_rad;

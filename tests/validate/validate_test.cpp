@@ -21,6 +21,8 @@
 #include "motion/file_io.h"
 #include "motion/fk.h"
 #include "motion/normalise.h"
+#include "motion/stats.h"
+#include "sim/tracking.h"
 
 namespace puppetry {
 namespace {
@@ -388,6 +390,65 @@ TEST(MetricTable, TheReadmeAndTheReportsComeFromIt) {
     }
   }
   EXPECT_THROW(validate::metric_spec("no_such_metric"), std::out_of_range);
+}
+
+// The p95 over frames with three or more feet down of how far the zero-moment point lies off them.
+double p95_zmp_outside_on_three_feet(const sim::InverseDynamicsTrace& id, const motion::ContactLabels& labels) {
+  std::vector<double> outside;
+  for (int f = 0; f < id.frames; ++f) {
+    int down = 0;
+    for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
+    if (down >= 3 && std::isfinite(id.zmp_outside_m[f])) outside.push_back(id.zmp_outside_m[f]);
+  }
+  return outside.empty() ? -1 : motion::percentile(outside, 0.95);
+}
+
+TEST(PlausibilityShared, ADerivedDogStandingStillIsTrackedOverItsOwnPaws) {
+  REQUIRE_SHARED_DATA();
+  // MANN's dog stands still for 1.5 s, then steps; the body derived for it has its guessed centre of
+  // mass just outside the thin polygon of its paws.
+  const std::string path = test::shared_file("mann-dog/bvh/D1_001_KAN01_001.bvh");
+  const validate::Subject s = validate::subject_of(motion::normalise(motion::read_bvh(path)), "", path);
+  const motion::Motion m = motion::crop(s.motion, 0, 180);
+  models::MjcfOptions mo;
+  mo.self_collision = false;
+  const sim::Creature model = sim::Creature::build(s.spec, mo);
+  const motion::ContactLabels labels = motion::label_contacts(m, s.roles);
+  const sim::InverseDynamicsTrace id = sim::inverse_dynamics(model, m, labels);
+  const validate::RolloutReference ref = validate::rollout_reference(model, m, labels, id);
+  const double before = p95_zmp_outside_on_three_feet(id, labels), after = p95_zmp_outside_on_three_feet(ref.id, labels);
+  EXPECT_GT(before, 0.008);
+  EXPECT_LT(after, 0.25 * before) << before;
+  EXPECT_GT(ref.shift.largest_shift_m, 0.01);
+  EXPECT_LE(ref.shift.largest_shift_m, 0.15 * id.leg_length_m + 1e-9);
+  // The feet stay where the clip has them; the trunk moved.
+  const motion::Poses p0 = motion::forward_kinematics(m), p1 = motion::forward_kinematics(ref.shift.motion);
+  double feet_moved = 0;
+  for (int f = 0; f < m.frame_count(); ++f)
+    for (int foot : labels.feet) feet_moved = std::max(feet_moved, (p1.position(f, foot) - p0.position(f, foot)).norm());
+  EXPECT_LT(feet_moved, 0.002);
+  // Plain tracking of it holds the stand and the first steps (of the clip as captured it tipped over in 0.8 s).
+  const sim::TrackingTrace plain = sim::track(model, ref.shift.motion, {}, &ref.id.hinge_torque_nm, &labels);
+  EXPECT_EQ(plain.survived_frames, plain.frames) << plain.failure;
+}
+
+TEST(Plausibility, ABipedIsNotShiftedOverItsFeet) {
+  const models::Creature human = models::load_creature("human");
+  models::GaitOptions o;
+  o.gait = "walk";
+  o.seconds = 3;
+  const motion::Motion m = models::generate_gait(human, o).motion;
+  models::MjcfOptions mo;
+  mo.self_collision = false;
+  const sim::Creature model = sim::Creature::build(models::body_spec(human), mo);
+  const motion::ContactLabels labels = motion::label_contacts(m, human.roles());
+  const validate::RolloutReference ref = validate::rollout_reference(model, m, labels, sim::inverse_dynamics(model, m, labels));
+  EXPECT_EQ(ref.shift.shifted_frames, 0);
+  EXPECT_EQ(ref.shift.motion.translations, m.translations);
+  for (size_t i = 0; i < m.rotations.size(); ++i) {
+    const motion::Quat &a = ref.shift.motion.rotations[i], &b = m.rotations[i];
+    ASSERT_TRUE(a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z) << i;
+  }
 }
 
 TEST(PlausibilityShared, RealDogAndHumanMocapPassOrWarn) {
