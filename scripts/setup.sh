@@ -12,7 +12,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libstb-dev
   libmujoco-dev libmujoco-samples libqhull-dev libceres-dev libglfw3-dev libimgui-dev
   libtorch-dev libopenblas0-pthread
-  xvfb chromium fonts-dejavu-core
+  xvfb xauth chromium fonts-dejavu-core  # xauth: xvfb-run needs it, and xvfb only recommends it
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # view/: EGL and GL headers, Mesa's software driver (recommends only, else)
 )
 missing=()
