@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,10 +91,10 @@ int main(int argc, char** argv) {
     const sim::Creature model = sim::Creature::build(s.spec, mo);
     motion::ContactLabels labels = motion::label_contacts(s.motion, s.roles);
     const sim::InverseDynamicsTrace clip_id = sim::inverse_dynamics(model, s.motion, labels);
-    validate::RolloutReference ref{{s.motion, {}, 0, 0, 0}, clip_id};
+    std::optional<validate::RolloutReference> ref;
     if (shift) ref = validate::rollout_reference(model, s.motion, labels, clip_id);
-    const motion::Motion& tracked = ref.shift.motion;
-    const sim::InverseDynamicsTrace& id = ref.id;
+    const motion::Motion& tracked = ref ? ref->shift.motion : s.motion;
+    const sim::InverseDynamicsTrace& id = ref ? ref->id : clip_id;
     auto t0 = std::chrono::steady_clock::now();
     const sim::TrackingTrace plain = sim::track(model, tracked, to, &id.hinge_torque_nm, &labels);
     const motion::ContactLabels support_labels = sim::support_labels(labels, sim::kinematic_replay(model, tracked), 0.03);

@@ -16,6 +16,12 @@ double ContactLabels::duty_factor(int foot) const {
   return static_cast<double>(n) / frames;
 }
 
+int ContactLabels::feet_down(int frame) const {
+  int down = 0;
+  for (size_t k = 0; k < feet.size(); ++k) down += in_contact(static_cast<int>(k), frame);
+  return down;
+}
+
 int ContactLabels::stance_count(int foot) const {
   int n = 0;
   for (int f = 0; f < frames; ++f) n += in_contact(foot, f) && (f == 0 || !in_contact(foot, f - 1));

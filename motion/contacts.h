@@ -25,6 +25,7 @@ struct ContactLabels {
   bool in_contact(int foot, int frame) const { return contact[static_cast<size_t>(foot) * frames + frame] != 0; }
   double duty_factor(int foot) const;  // fraction of frames in contact
   int stance_count(int foot) const;    // number of contact intervals
+  int feet_down(int frame) const;      // feet in contact at that frame
 };
 
 // `motion` must be canonical (meters, Y-up, see normalise.h).

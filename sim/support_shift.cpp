@@ -54,10 +54,8 @@ SupportShift shift_over_support(const motion::Motion& motion, const motion::Cont
   std::vector<FloorPoint> shift(frames, FloorPoint{0, 0});
   bool any = false;
   for (int f = 0; f < frames; ++f) {
-    int down = 0;
-    for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
     const std::vector<FloorPoint>& hull = id.support_polygon_m[f];
-    if (down < o.min_feet || hull.size() < 3 || !std::isfinite(id.zmp_m[2 * f])) continue;
+    if (labels.feet_down(f) < o.min_feet || hull.size() < 3 || !std::isfinite(id.zmp_m[2 * f])) continue;
     shift[f] = move_inside(hull, {id.zmp_m[2 * f], id.zmp_m[2 * f + 1]}, o.margin_legs * leg_m);
     any = any || shift[f][0] != 0 || shift[f][1] != 0;
   }
@@ -93,7 +91,7 @@ SupportShift shift_over_support(const motion::Motion& motion, const motion::Cont
   }
   ik.position_weight_per_m = 100;
   ik.threads = o.threads;
-  out.feet_miss_m = motion::solve_ik(out.motion, targets, ik).max_miss_m;
+  motion::solve_ik(out.motion, targets, ik);
   return out;
 }
 

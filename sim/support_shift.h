@@ -27,7 +27,6 @@ struct SupportShift {
   std::vector<motion::Vec3> root_shift_m; // per frame, canonical (Y-up) world
   double largest_shift_m = 0;
   int shifted_frames = 0;                 // frames whose root moved at all
-  double feet_miss_m = 0;                 // the IK's largest miss of a foot's own place
 };
 
 // `labels` and `id` are those of `motion` (sim::inverse_dynamics with them); `leg_m` scales the

@@ -52,8 +52,7 @@ motion::Motion on_standing_skeleton(const motion::Motion& m, const motion::Roles
     const motion::ContactLabels labels = motion::label_contacts(m, roles);
     int most = -1;
     for (int f = 0; f < m.frame_count(); ++f) {
-      int down = 0;
-      for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
+      const int down = labels.feet_down(f);
       if (down > most) most = down, best = f;
     }
   }

@@ -37,9 +37,7 @@ FallContext fall_context(const sim::TrackingTrace& alone, const motion::ContactL
   c.begin = std::max(0, c.end - static_cast<int>(std::lround(0.5 / dt)));
   c.fewest_feet_down = static_cast<int>(labels.feet.size());
   for (int f = c.begin; f <= c.end; ++f) {
-    int down = 0;
-    for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
-    c.fewest_feet_down = std::min(c.fewest_feet_down, down);
+    c.fewest_feet_down = std::min(c.fewest_feet_down, labels.feet_down(f));
     c.most_residual_force = std::max(c.most_residual_force, id.residual_force_n[f] / id.weight_n);
     if (std::isfinite(id.zmp_outside_m[f])) c.most_zmp_outside_m = std::max(c.most_zmp_outside_m, id.zmp_outside_m[f]);
   }
@@ -186,8 +184,10 @@ void simulation_metrics(const Evidence& e, const AnalysisOptions& o, ClipAnalysi
   const sim::TrackingTrace helped = sim::track(e.model, tracked, assisted, &ref.id.hinge_torque_nm, &e.labels);
   sim::TrackingTrace alone = sim::track(e.model, tracked, {}, &ref.id.hinge_torque_nm, &e.labels);
   if ((o.search || o.predictive) && !alone.failure.empty()) {
-    const sim::ReplayTrace replay = ref.shift.shifted_frames ? sim::kinematic_replay(e.model, tracked) : e.replay;
-    SearchedRollout searched = corrected_rollout(e.model, tracked, e.labels, replay, o, alone);
+    // The support labels read the soles of what is tracked: replayed again only where it moved.
+    std::optional<sim::ReplayTrace> moved;
+    if (ref.shift.shifted_frames) moved = sim::kinematic_replay(e.model, tracked);
+    SearchedRollout searched = corrected_rollout(e.model, tracked, e.labels, moved ? *moved : e.replay, o, alone);
     // Kept where it gets further: it stands on other soles, so it can do worse than plain tracking.
     if (searched.frames > alone.survived_frames) {
       alone = std::move(searched.trace);

@@ -396,9 +396,7 @@ TEST(MetricTable, TheReadmeAndTheReportsComeFromIt) {
 double p95_zmp_outside_on_three_feet(const sim::InverseDynamicsTrace& id, const motion::ContactLabels& labels) {
   std::vector<double> outside;
   for (int f = 0; f < id.frames; ++f) {
-    int down = 0;
-    for (size_t k = 0; k < labels.feet.size(); ++k) down += labels.in_contact(static_cast<int>(k), f);
-    if (down >= 3 && std::isfinite(id.zmp_outside_m[f])) outside.push_back(id.zmp_outside_m[f]);
+    if (labels.feet_down(f) >= 3 && std::isfinite(id.zmp_outside_m[f])) outside.push_back(id.zmp_outside_m[f]);
   }
   return outside.empty() ? -1 : motion::percentile(outside, 0.95);
 }
