@@ -187,6 +187,14 @@ Runner add_validate_command(CLI::App& app) {
         if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path().string());
       }
       std::sort(files.begin(), files.end());
+      // Each report under -o by the clip's path below FOLDER as listed, not resolved: fs::relative
+      // follows a symlinked clip to its target, and "../../elsewhere" put the report beside it.
+      const std::string listed_root = fs::path(o->batch).string();
+      auto name_of = [&](const std::string& file) {
+        std::string name = fs::path(file.substr(listed_root.size())).replace_extension("").string();
+        name.erase(0, name.find_first_not_of('/'));
+        return name;
+      };
       // Clips in parallel, one per core; results are printed and listed in file order.
       std::vector<std::string> lines(files.size());
       std::vector<validate::ClipAnalysis> analyses(files.size());
@@ -196,7 +204,7 @@ Runner add_validate_command(CLI::App& app) {
       std::mutex progress;
       auto worker = [&]() {
         for (size_t i = next++; i < files.size(); i = next++) {
-          const std::string name = fs::relative(files[i], o->batch).replace_extension("").string();
+          const std::string name = name_of(files[i]);
           try {
             analyses[i] = validate_clip(*o, files[i], (fs::path(o->output) / name).string());
             lines[i] = summary_line(name, analyses[i]);

@@ -237,10 +237,18 @@ TEST(CliValidate, ABatchListsEveryClipAndNamesTheUnreadable) {
   ASSERT_EQ(run("gait --creature dog --gait trot --seconds 3 -o " + in + "/trot.bvh").status, 0);
   ASSERT_EQ(run("gait --creature human --gait walk --seconds 3 -o " + in + "/sub/walk.bvh").status, 0);
   std::ofstream(in + "/broken.bvh") << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n";
-  const Result r = run("validate --batch " + in + " --no-sim -o " + out);
+  // A clip linked in from elsewhere is reported under -o, by its name in the folder, never beside its target.
+  const std::string elsewhere = tmp("batch_elsewhere");
+  fs::remove_all(elsewhere);
+  fs::create_directories(elsewhere);
+  ASSERT_EQ(run("gait --creature dog --gait walk --seconds 2 -o " + elsewhere + "/walk.bvh").status, 0);
+  fs::create_symlink(elsewhere + "/walk.bvh", in + "/linked.bvh");
+  const Result r = run("validate --batch " + in + "/ --no-sim -o " + out);
   EXPECT_EQ(r.status, 1) << r.err;  // one clip could not be read
   const std::string html = puppetry::motion::read_file(out + "/index.html");
-  EXPECT_NE(html.find("3 clips"), std::string::npos) << html;
+  EXPECT_NE(html.find("4 clips"), std::string::npos) << html;
+  EXPECT_TRUE(fs::exists(out + "/linked/report.json"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(elsewhere), fs::directory_iterator{}), 1) << "only walk.bvh there";
   EXPECT_NE(html.find("could not be read"), std::string::npos);
   EXPECT_NE(html.find("href=\"trot/report.html\""), std::string::npos);
   EXPECT_NE(html.find("href=\"sub/walk/report.html\""), std::string::npos);
@@ -249,6 +257,7 @@ TEST(CliValidate, ABatchListsEveryClipAndNamesTheUnreadable) {
   EXPECT_NE(html.find("trot</td>"), std::string::npos) << "the trot's gait phase is named";
   fs::remove_all(in);
   fs::remove_all(out);
+  fs::remove_all(elsewhere);
 }
 
 // CMU's files start with a synthetic T-pose frame; validating from it would start the rollouts
