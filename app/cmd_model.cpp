@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "models/creature.h"
 #include "models/mjcf.h"
+#include "motion/contacts.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "sim/model.h"
@@ -49,8 +50,9 @@ Runner add_model_command(CLI::App& app) {
       clip = load_canonical(o->input, o->frame);
       motion::RoleOverrides overrides;
       if (!o->roles_file.empty()) overrides = motion::RoleOverrides::read(o->roles_file);
-      spec = models::body_spec(clip.skeleton, motion::detect_roles(clip, o->roles_file.empty() ? nullptr : &overrides),
-                               o->density_kg_m3);
+      const motion::Roles roles = motion::detect_roles(clip, o->roles_file.empty() ? nullptr : &overrides);
+      spec = models::body_spec(clip.skeleton, roles, o->density_kg_m3);
+      spec.sole_up = models::stance_sole_up(spec, clip, motion::label_contacts(clip, roles));
     }
     // Compile it and check it reproduces the clip before writing anything.
     const sim::Creature s = sim::Creature::build(spec, o->mjcf);

@@ -5,11 +5,12 @@
 //   bench_predictive [--samples N] [--horizon S] [--replan S] [--shift M] [--turn RAD] [--step M]
 //                    [--settled C] [--budget X] [--seed N] [--threads N] [--max-root LEGS] [--capsule-soles]
 //                    [--no-balance] [--balance-hz HZ] [--swing-lead S] [--swing-stiffness X]
-//                    [--own-labels] [--no-shift] [--trace EVERY] CLIP...
+//                    [--own-labels] [--no-shift] [--plain-only] [--trace EVERY] CLIP...
 // CLIP: creature:gait[:yaw_deg_s] (a 6 s built-in gait) or a BVH path. The corrected rollout
 // stands on every sole near the floor, as in validate (--own-labels: on the labelled ones only);
-// --trace prints it every EVERY frames. Both track the clip moved over its feet as validate does
-// (validate::rollout_reference; --no-shift: the clip as it is).
+// --trace prints it every EVERY frames (--plain-only: plain tracking alone, and its trace). Both
+// track the clip moved over its feet as validate does (validate::rollout_reference; --no-shift:
+// the clip as it is).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -55,7 +56,7 @@ double since(std::chrono::steady_clock::time_point t0) {
 int main(int argc, char** argv) {
   sim::PredictiveOptions po;
   std::vector<std::string> clips;
-  bool box_soles = true, support = true, shift = true;
+  bool box_soles = true, support = true, shift = true, plain_only = false;
   int trace_every = 0;
   sim::TrackingOptions to;
   for (int i = 1; i < argc; ++i) {
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
     else if (a == "--trace" && i + 1 < argc) trace_every = std::atoi(argv[++i]);
     else if (a == "--own-labels") support = false;
     else if (a == "--no-shift") shift = false;
+    else if (a == "--plain-only") plain_only = true;
     else if (a == "--settled" && i + 1 < argc) po.settled_cost = std::atof(argv[++i]);
     else if (a == "--budget" && i + 1 < argc) po.budget = std::atof(argv[++i]);
     else if (a == "--max-root" && i + 1 < argc) to.max_root_error = std::atof(argv[++i]);
@@ -100,19 +102,25 @@ int main(int argc, char** argv) {
     const motion::ContactLabels support_labels = sim::support_labels(labels, sim::kinematic_replay(model, tracked), 0.03);
     const sim::InverseDynamicsTrace support_id = sim::inverse_dynamics(model, tracked, support_labels);
     const double plain_s = since(t0);
+    auto print_trace = [&](const sim::TrackingTrace& t) {
+      for (int f = 0; trace_every > 0 && f < t.survived_frames; f += trace_every) {
+        std::printf("  %d root %.3f tilt %.3f err %.3f soles ", f, t.root_error_m[f], t.tilt_rad[f], t.tracking_error_m[f]);
+        for (int k = 0; k < t.feet; ++k) std::printf("%d%d ", t.sole_contact[static_cast<size_t>(f) * t.feet + k], labels.in_contact(k, f) ? 1 : 0);
+        std::printf("\n");
+      }
+    };
+    if (plain_only) {
+      std::printf("| %s | %d | %d | %.2f | | | %s | |\n", clip.c_str(), plain.frames, plain.survived_frames, plain_s, plain.failure.c_str());
+      print_trace(plain);
+      std::fflush(stdout);
+      continue;
+    }
     t0 = std::chrono::steady_clock::now();
     const sim::PredictiveSummary p = sim::predictive_tracking(model, tracked, to, support ? &support_id.hinge_torque_nm : &id.hinge_torque_nm,
                                                                  support ? &support_labels : &labels, po);
     std::printf("| %s | %d | %d | %.2f | %d | %.2f | %s | %ld rollouts, %d back |\n", clip.c_str(), plain.frames, plain.survived_frames, plain_s,
                 p.trace.survived_frames, since(t0), p.trace.failure.c_str(), p.rollouts, p.backtracks);
-    if (trace_every > 0) {
-      const int every = trace_every;
-      for (int f = 0; f < p.trace.survived_frames; f += std::max(1, every)) {
-        std::printf("  %d root %.3f tilt %.3f err %.3f soles ", f, p.trace.root_error_m[f], p.trace.tilt_rad[f], p.trace.tracking_error_m[f]);
-        for (int k = 0; k < p.trace.feet; ++k) std::printf("%d%d ", p.trace.sole_contact[static_cast<size_t>(f) * p.trace.feet + k], labels.in_contact(k, f) ? 1 : 0);
-        std::printf("\n");
-      }
-    }
+    print_trace(p.trace);
     std::fflush(stdout);
   }
   return 0;

@@ -6,6 +6,7 @@
 
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/fk.h"
 
 namespace puppetry::models {
 
@@ -38,6 +39,7 @@ struct Geom {
   double radius_m = 0;
   bool sole = false;
   double half_width_m = 0;  // > 0: a flat sole as a box this wide either side of its axis (a capsule can roll sideways)
+  Vec3 up = Vec3::UnitY();  // a sole's: the normal of the floor it stands flat on
   double volume_m3() const {
     const double ball = 4.0 / 3.0 * kPi * radius_m * radius_m * radius_m;
     return sphere ? ball : ball + kPi * radius_m * radius_m * (b - a).norm();
@@ -83,7 +85,22 @@ std::vector<Geom> build_geometry(const BodySpec& spec, std::vector<int>* sole_ow
     for (int p : s.subtree_points(foot)) low = rest[p].y() < rest[low].y() ? p : low;
     const double r = std::max(0.005, spec.radius_m[owner_of(s, low)]);
     const Vec3 toe = rest[low];
-    if (spec.flat_feet[i] && Vec3(toe.x() - rest[foot].x(), 0, toe.z() - rest[foot].z()).norm() > 0.01) {
+    const bool stance_up = i < spec.sole_up.size() && spec.sole_up[i].norm() > 0.5;
+    if (spec.flat_feet[i] && stance_up) {
+      // Square to the floor the foot stands flat on: heel under the foot joint, toe at the lowest point.
+      const Vec3 up = spec.sole_up[i].normalized();
+      int lowest = foot;
+      for (int p : s.subtree_points(foot)) lowest = up.dot(rest[p]) < up.dot(rest[lowest]) ? p : lowest;
+      const Vec3 tip = rest[lowest] - rest[foot], heel = up.dot(tip) * up;
+      if ((tip - heel).norm() > 0.01) {
+        geoms.push_back({foot, false, heel + r * up, tip + r * up, r, true});
+        geoms.back().up = up;
+        geoms.back().half_width_m = sole_half_width > 0 ? std::max(r, sole_half_width * ((tip - heel).norm() + 2 * r)) : 0;
+        sole_owner->push_back(foot);
+        continue;
+      }
+    }
+    if (spec.flat_feet[i] && !stance_up && Vec3(toe.x() - rest[foot].x(), 0, toe.z() - rest[foot].z()).norm() > 0.01) {
       // Heel under the foot joint, toe at the lowest point, resting on the floor.
       const Vec3 heel(rest[foot].x(), 0, rest[foot].z());
       geoms.push_back({foot, false, heel + Vec3(0, r, 0) - rest[foot], Vec3(toe.x(), r, toe.z()) - rest[foot], r, true});
@@ -170,6 +187,34 @@ BodySpec body_spec(const Creature& c) {
     spec.flat_feet.push_back(two_bone && c.plan.kind == BodyKind::Biped);
   }
   return spec;
+}
+
+std::vector<Vec3> stance_sole_up(const BodySpec& spec, const motion::Motion& clip, const motion::ContactLabels& labels) {
+  if (labels.feet.size() != spec.feet.size() || labels.frames != clip.frame_count()) {
+    throw motion::Error("stance_sole_up: labels for " + std::to_string(labels.feet.size()) + " feet and " + std::to_string(labels.frames) +
+                        " frames, the body has " + std::to_string(spec.feet.size()) + " feet and the clip " + std::to_string(clip.frame_count()) + " frames");
+  }
+  const motion::Poses poses = motion::forward_kinematics(clip);
+  const double floor_y = motion::floor_height(poses);
+  std::vector<Vec3> ups;
+  for (size_t i = 0; i < spec.feet.size(); ++i) {
+    const int foot = spec.feet[i];
+    const std::vector<int> points = spec.skeleton.subtree_points(foot);
+    std::vector<std::pair<double, int>> stance;  // (foot joint's height + lowest point's, frame)
+    for (int f = 0; f < clip.frame_count(); ++f) {
+      if (!labels.in_contact(static_cast<int>(i), f)) continue;
+      double low = poses.position(f, foot).y();
+      for (int p : points) low = std::min(low, poses.position(f, p).y());
+      stance.emplace_back(poses.position(f, foot).y() + low - 2 * floor_y, f);
+    }
+    Vec3 up = Vec3::Zero();
+    std::sort(stance.begin(), stance.end());
+    const size_t flattest = stance.empty() ? 0 : std::max<size_t>(1, stance.size() / 5);
+    // The foot's world rotation turns its rest frame into the world: the world's up seen from the foot.
+    for (size_t k = 0; k < flattest; ++k) up += motion::rotate(motion::conjugate(poses.rotation(stance[k].second, foot)), Vec3::UnitY());
+    ups.push_back(up.norm() > 1e-9 ? Vec3(up.normalized()) : Vec3::UnitY());
+  }
+  return ups;
 }
 
 BodySpec body_spec(const motion::Skeleton& s, const motion::Roles& roles, double density) {
@@ -310,8 +355,12 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
         // the capsule's mass, so the body's mass does not depend on the sole's shape.
         const Vec3 along = to_mujoco(geom.b - geom.a);
         const double yaw = std::atan2(along.y(), along.x());
+        const Vec3 up = to_mujoco(geom.up), side = up.cross(along).normalized();
+        const std::string turn = geom.up == Vec3::UnitY()
+                                     ? "quat=\"" + num(std::cos(yaw / 2)) + " 0 0 " + num(std::sin(yaw / 2)) + "\""
+                                     : "xyaxes=\"" + vec(along.normalized()) + " " + vec(side) + "\"";
         body_xml += in + "  <geom name=\"" + name + "\" type=\"box\"" + cls + " pos=\"" + vec(to_mujoco(geom.centre())) +
-                    "\" quat=\"" + num(std::cos(yaw / 2)) + " 0 0 " + num(std::sin(yaw / 2)) + "\" size=\"" +
+                    "\" " + turn + " size=\"" +
                     num(0.5 * along.norm() + geom.radius_m) + " " + num(geom.half_width_m) + " " + num(geom.radius_m) +
                     "\" mass=\"" + num(density * geom.volume_m3()) + "\"/>\n";
       } else {
@@ -328,7 +377,7 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
       if (!geoms[g].sole) continue;
       const Geom& geom = geoms[g];
       if (geom.body == j) {
-        const Vec3 bottom = geom.centre() - Vec3(0, geom.radius_m, 0);
+        const Vec3 bottom = geom.centre() - geom.radius_m * geom.up;
         body_xml += in + "  <site name=\"sole" + std::to_string(f) + "\" pos=\"" + vec(to_mujoco(bottom)) + "\" size=\"0.01\"/>\n";
       }
       ++f;

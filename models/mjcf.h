@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "models/creature.h"
+#include "motion/contacts.h"
 #include "motion/motion.h"
 #include "motion/roles.h"
 
@@ -19,6 +20,9 @@ struct BodySpec {
   motion::Skeleton skeleton;
   std::vector<int> feet;              // joints whose subtree touches the ground
   std::vector<bool> flat_feet;        // per foot: a sole from under the joint to the toe tip (else a paw sphere)
+  // Per foot (may be empty): the floor's up in the foot joint's rest frame where the foot stands
+  // flat; a flat sole lies square to it, through the foot's lowest point. Empty: flat at rest.
+  std::vector<motion::Vec3> sole_up;
   std::vector<double> radius_m;       // per joint
   double mass_kg = 0;
   std::map<std::string, JointLimit> limits;
@@ -27,6 +31,11 @@ BodySpec body_spec(const Creature& creature);
 // For any skeleton without a body plan: feet from the roles, radii from bone lengths, and the
 // mass of that volume at `density_kg_m3`. `rest` must be canonical (normalise()) and stand at rest.
 BodySpec body_spec(const motion::Skeleton& rest, const motion::Roles& roles, double density_kg_m3 = 1000);
+// BodySpec::sole_up read off a clip on the spec's skeleton, `labels` per spec foot: each foot's
+// floor seen from the foot in the fifth of its stance frames where the foot joint and its lowest
+// point stand lowest (mid-stance, not the heel strike or toe-off of a double support, which is
+// where a clip's rest pose is often taken). Straight up for a foot never down.
+std::vector<motion::Vec3> stance_sole_up(const BodySpec& spec, const motion::Motion& clip, const motion::ContactLabels& labels);
 
 struct MjcfOptions {
   double timestep_s = 0.0021;  // 8 substeps per 60 fps frame (2.08 ms each): ≥ 10× real time for the dog, stable

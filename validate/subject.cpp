@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "motion/contacts.h"
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "transfer/body.h"
@@ -29,6 +30,8 @@ Subject subject_of(motion::Motion m, const std::string& creature, const std::str
   const transfer::Body body = transfer::body_of_standing(m, s.roles, name);
   if (as_source) m = transfer::add_root_motion(m, s.roles, body.leg_length_m);
   s.spec = models::body_spec(body.skeleton, s.roles);
+  // The rest pose is a double support: its feet strike and push off. Soles flat where they stand.
+  s.spec.sole_up = models::stance_sole_up(s.spec, m, motion::label_contacts(m, s.roles));
   s.spec.name = body.name;
   s.creature = "derived from the clip (" + std::to_string(s.roles.feet().size()) + " feet, " +
                std::to_string(static_cast<int>(std::lround(s.spec.mass_kg))) + " kg at 1000 kg/m³)";

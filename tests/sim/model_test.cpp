@@ -13,8 +13,10 @@
 #include "models/gait.h"
 #include "models/mjcf.h"
 #include "motion/bvh.h"
+#include "motion/contacts.h"
 #include "motion/edit.h"
 #include "motion/normalise.h"
+#include "motion/quat.h"
 #include "sim/model.h"
 #include "sim/replay.h"
 #include "sim/support.h"
@@ -104,6 +106,41 @@ TEST(SimModel, AFlatSoleStandsOnItsWholeWidth) {
   const models::Creature dog = models::load_creature("dog");
   const sim::Creature paws = sim::Creature::build(models::body_spec(dog));
   for (int g : paws.sole_geom) EXPECT_EQ(paws.model->geom_type[g], mjGEOM_SPHERE);
+}
+
+// A flat sole lies square to the floor the clip plants its foot on, which need not be the floor of
+// the rest pose: a captured human's rest is a double support, a heel strike and a push-off.
+TEST(SimModel, AFlatSoleLiesSquareToTheFloorItsFootStandsOn) {
+  const models::Creature human = models::load_creature("human");
+  models::BodySpec spec = models::body_spec(human);
+  // The built-in walk plants its feet as they are at rest.
+  const motion::Motion walk = gait("human", "walk", 3);
+  const std::vector<motion::Vec3> flat = models::stance_sole_up(spec, walk, motion::label_contacts(walk, human.roles()));
+  ASSERT_EQ(flat.size(), spec.feet.size());
+  for (const motion::Vec3& up : flat) EXPECT_GT(up.y(), std::cos(0.03)) << up.transpose();
+  // A foot that stands 0.3 rad pitched from its rest.
+  const motion::Vec3 up = motion::rotate(motion::from_angle_axis(0.3, motion::Vec3::UnitX()), motion::Vec3::UnitY());
+  spec.sole_up.assign(spec.feet.size(), up);
+  const sim::Creature s = sim::Creature::build(spec);
+  const std::vector<double> qpos = models::motion_qpos(motion::rest_motion(human.skeleton, 1, 1.0 / 60), s.mjcf);
+  sim::DataPtr d(mj_makeData(s.model.get()));
+  std::copy(qpos.begin(), qpos.end(), d->qpos);
+  mj_kinematics(s.model.get(), d.get());
+  const motion::Vec3 up_mj = models::to_mujoco(up);
+  const std::vector<motion::Vec3> rest = human.skeleton.rest_positions();
+  for (size_t k = 0; k < spec.feet.size(); ++k) {
+    SCOPED_TRACE(k);
+    const int g = s.sole_geom[k];
+    const mjtNum* frame = d->geom_xmat + 9 * g;  // row-major: column 2 is the box's normal
+    EXPECT_NEAR(frame[2] * up_mj.x() + frame[5] * up_mj.y() + frame[8] * up_mj.z(), 1.0, 1e-6);
+    // The sole's bottom on the plane through the foot's lowest point along that up.
+    double lowest = 1e9;
+    for (int p : human.skeleton.subtree_points(spec.feet[k])) lowest = std::min(lowest, up.dot(rest[p] - rest[spec.feet[k]]));
+    const int body = s.body_of_joint[spec.feet[k]];
+    const motion::Vec3 site(d->site_xpos[3 * s.sole_site[k]], d->site_xpos[3 * s.sole_site[k] + 1], d->site_xpos[3 * s.sole_site[k] + 2]);
+    const motion::Vec3 joint(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
+    EXPECT_NEAR(up_mj.dot(site - joint), lowest, 1e-6);
+  }
 }
 
 TEST(SimModel, AMismatchedMotionIsRefused) {

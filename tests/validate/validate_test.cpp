@@ -22,6 +22,7 @@
 #include "motion/fk.h"
 #include "motion/normalise.h"
 #include "motion/stats.h"
+#include "sim/dynamics.h"
 #include "sim/tracking.h"
 
 namespace puppetry {
@@ -428,6 +429,47 @@ TEST(PlausibilityShared, ADerivedDogStandingStillIsTrackedOverItsOwnPaws) {
   // Plain tracking of it holds the stand and the first steps (of the clip as captured it tipped over in 0.8 s).
   const sim::TrackingTrace plain = sim::track(model, ref.shift.motion, {}, &ref.id.hinge_torque_nm, &labels);
   EXPECT_EQ(plain.survived_frames, plain.frames) << plain.failure;
+}
+
+// Per foot, the `share` quantile over its labelled stance frames of its sole's tilt off the floor
+// (radians), the model posed frame by frame as the clip.
+std::vector<double> stance_sole_tilt_rad(const sim::Creature& model, const motion::Motion& m, const motion::ContactLabels& labels,
+                                         double share) {
+  const sim::StateTrajectory s = sim::state_trajectory(model, m, 0);
+  sim::DataPtr d(mj_makeData(model.model.get()));
+  std::vector<std::vector<double>> tilt(model.sole_geom.size());
+  for (int f = 0; f < s.frames; ++f) {
+    std::copy_n(&s.qpos[static_cast<size_t>(f) * s.nq], s.nq, d->qpos);
+    mj_kinematics(model.model.get(), d.get());
+    for (size_t k = 0; k < model.sole_geom.size(); ++k) {
+      if (labels.in_contact(static_cast<int>(k), f)) tilt[k].push_back(std::acos(std::min(1.0, d->geom_xmat[9 * model.sole_geom[k] + 8])));
+    }
+  }
+  std::vector<double> out;
+  for (const std::vector<double>& t : tilt) out.push_back(t.empty() ? -1 : motion::percentile(t, share));
+  return out;
+}
+
+TEST(PlausibilityShared, ACapturedHumanStandsOnSolesFlatInMidStance) {
+  REQUIRE_SHARED_DATA();
+  // The derived body rests in the clip's frame with most feet down: a double support, one heel
+  // striking and the other foot pushing off. Soles built flat there stood on an edge mid-stance.
+  const std::string path = test::shared_file("cmu-cgspeed-mb/02_01.bvh");
+  const validate::Subject s = validate::subject_of(motion::normalise(motion::read_bvh(path)), "", path);
+  const motion::ContactLabels labels = motion::label_contacts(s.motion, s.roles);
+  models::MjcfOptions mo;
+  mo.self_collision = false;
+  models::BodySpec at_rest = s.spec;
+  at_rest.sole_up.clear();
+  const std::vector<double> before = stance_sole_tilt_rad(sim::Creature::build(at_rest, mo), s.motion, labels, 0.1);
+  const std::vector<double> after = stance_sole_tilt_rad(sim::Creature::build(s.spec, mo), s.motion, labels, 0.1);
+  ASSERT_EQ(after.size(), 2u);
+  for (size_t k = 0; k < after.size(); ++k) {
+    SCOPED_TRACE(k);
+    // The flattest tenth of its stance: a heel strike and a push-off lie either side.
+    EXPECT_LT(after[k], 0.04) << "before " << before[k];
+  }
+  EXPECT_GT(std::max(before[0], before[1]), 0.2);
 }
 
 TEST(Plausibility, ABipedIsNotShiftedOverItsFeet) {
