@@ -99,9 +99,6 @@ int main(int argc, char** argv) {
     const sim::InverseDynamicsTrace& id = ref ? ref->id : clip_id;
     auto t0 = std::chrono::steady_clock::now();
     const sim::TrackingTrace plain = sim::track(model, tracked, to, &id.hinge_torque_nm, &labels);
-    const motion::ContactLabels support_labels = sim::support_labels(labels, sim::kinematic_replay(model, tracked), 0.03);
-    const sim::InverseDynamicsTrace support_id = sim::inverse_dynamics(model, tracked, support_labels);
-    const double plain_s = since(t0);
     auto print_trace = [&](const sim::TrackingTrace& t) {
       for (int f = 0; trace_every > 0 && f < t.survived_frames; f += trace_every) {
         std::printf("  %d root %.3f tilt %.3f err %.3f soles ", f, t.root_error_m[f], t.tilt_rad[f], t.tracking_error_m[f]);
@@ -110,11 +107,15 @@ int main(int argc, char** argv) {
       }
     };
     if (plain_only) {
-      std::printf("| %s | %d | %d | %.2f | | | %s | |\n", clip.c_str(), plain.frames, plain.survived_frames, plain_s, plain.failure.c_str());
+      std::printf("| %s | %d | %d | %.2f | | | %s | |\n", clip.c_str(), plain.frames, plain.survived_frames, since(t0), plain.failure.c_str());
       print_trace(plain);
       std::fflush(stdout);
       continue;
     }
+    // The corrected rollout's soles and feed-forward: in the plain column's time, as they always were.
+    const motion::ContactLabels support_labels = sim::support_labels(labels, sim::kinematic_replay(model, tracked), 0.03);
+    const sim::InverseDynamicsTrace support_id = sim::inverse_dynamics(model, tracked, support_labels);
+    const double plain_s = since(t0);
     t0 = std::chrono::steady_clock::now();
     const sim::PredictiveSummary p = sim::predictive_tracking(model, tracked, to, support ? &support_id.hinge_torque_nm : &id.hinge_torque_nm,
                                                                  support ? &support_labels : &labels, po);

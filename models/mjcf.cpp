@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "motion/error.h"
 #include "motion/file_io.h"
@@ -85,27 +86,28 @@ std::vector<Geom> build_geometry(const BodySpec& spec, std::vector<int>* sole_ow
     for (int p : s.subtree_points(foot)) low = rest[p].y() < rest[low].y() ? p : low;
     const double r = std::max(0.005, spec.radius_m[owner_of(s, low)]);
     const Vec3 toe = rest[low];
-    const bool stance_up = i < spec.sole_up.size() && spec.sole_up[i].norm() > 0.5;
-    if (spec.flat_feet[i] && stance_up) {
+    // A flat sole's ends in the foot's frame, the floor it lies on and its length; none for a paw.
+    struct Flat {
+      Vec3 a, b, up;
+      double length_m;
+    };
+    std::optional<Flat> flat;
+    if (spec.flat_feet[i] && i < spec.sole_up.size() && spec.sole_up[i].norm() > 0.5) {
       // Square to the floor the foot stands flat on: heel under the foot joint, toe at the lowest point.
       const Vec3 up = spec.sole_up[i].normalized();
       int lowest = foot;
       for (int p : s.subtree_points(foot)) lowest = up.dot(rest[p]) < up.dot(rest[lowest]) ? p : lowest;
       const Vec3 tip = rest[lowest] - rest[foot], heel = up.dot(tip) * up;
-      if ((tip - heel).norm() > 0.01) {
-        geoms.push_back({foot, false, heel + r * up, tip + r * up, r, true});
-        geoms.back().up = up;
-        geoms.back().half_width_m = sole_half_width > 0 ? std::max(r, sole_half_width * ((tip - heel).norm() + 2 * r)) : 0;
-        sole_owner->push_back(foot);
-        continue;
-      }
-    }
-    if (spec.flat_feet[i] && !stance_up && Vec3(toe.x() - rest[foot].x(), 0, toe.z() - rest[foot].z()).norm() > 0.01) {
-      // Heel under the foot joint, toe at the lowest point, resting on the floor.
+      if ((tip - heel).norm() > 0.01) flat = Flat{heel + r * up, tip + r * up, up, (tip - heel).norm() + 2 * r};
+    } else if (spec.flat_feet[i] && Vec3(toe.x() - rest[foot].x(), 0, toe.z() - rest[foot].z()).norm() > 0.01) {
+      // Heel under the foot joint, toe at the lowest point, resting on the rest pose's floor.
       const Vec3 heel(rest[foot].x(), 0, rest[foot].z());
-      geoms.push_back({foot, false, heel + Vec3(0, r, 0) - rest[foot], Vec3(toe.x(), r, toe.z()) - rest[foot], r, true});
-      const double length = (toe - heel).norm() + 2 * r;
-      geoms.back().half_width_m = sole_half_width > 0 ? std::max(r, sole_half_width * length) : 0;
+      flat = Flat{heel + Vec3(0, r, 0) - rest[foot], Vec3(toe.x(), r, toe.z()) - rest[foot], Vec3::UnitY(), (toe - heel).norm() + 2 * r};
+    }
+    if (flat) {
+      geoms.push_back({foot, false, flat->a, flat->b, r, true});
+      geoms.back().up = flat->up;
+      geoms.back().half_width_m = sole_half_width > 0 ? std::max(r, sole_half_width * flat->length_m) : 0;
       sole_owner->push_back(foot);
     } else {
       const int owner = owner_of(s, low);
@@ -195,7 +197,6 @@ std::vector<Vec3> stance_sole_up(const BodySpec& spec, const motion::Motion& cli
                         " frames, the body has " + std::to_string(spec.feet.size()) + " feet and the clip " + std::to_string(clip.frame_count()) + " frames");
   }
   const motion::Poses poses = motion::forward_kinematics(clip);
-  const double floor_y = motion::floor_height(poses);
   std::vector<Vec3> ups;
   for (size_t i = 0; i < spec.feet.size(); ++i) {
     const int foot = spec.feet[i];
@@ -205,7 +206,7 @@ std::vector<Vec3> stance_sole_up(const BodySpec& spec, const motion::Motion& cli
       if (!labels.in_contact(static_cast<int>(i), f)) continue;
       double low = poses.position(f, foot).y();
       for (int p : points) low = std::min(low, poses.position(f, p).y());
-      stance.emplace_back(poses.position(f, foot).y() + low - 2 * floor_y, f);
+      stance.emplace_back(poses.position(f, foot).y() + low, f);
     }
     Vec3 up = Vec3::Zero();
     std::sort(stance.begin(), stance.end());
@@ -356,6 +357,7 @@ MjcfModel make_mjcf(const BodySpec& spec, const MjcfOptions& o) {
         const Vec3 along = to_mujoco(geom.b - geom.a);
         const double yaw = std::atan2(along.y(), along.x());
         const Vec3 up = to_mujoco(geom.up), side = up.cross(along).normalized();
+        // A sole flat at rest turns about the vertical alone: as a quaternion, as the files always had it.
         const std::string turn = geom.up == Vec3::UnitY()
                                      ? "quat=\"" + num(std::cos(yaw / 2)) + " 0 0 " + num(std::sin(yaw / 2)) + "\""
                                      : "xyaxes=\"" + vec(along.normalized()) + " " + vec(side) + "\"";

@@ -30,7 +30,7 @@ Subject subject_of(motion::Motion m, const std::string& creature, const std::str
   const transfer::Body body = transfer::body_of_standing(m, s.roles, name);
   if (as_source) m = transfer::add_root_motion(m, s.roles, body.leg_length_m);
   s.spec = models::body_spec(body.skeleton, s.roles);
-  // The rest pose is a double support: its feet strike and push off. Soles flat where they stand.
+  // The rest pose (most feet down) may hold a foot tilted, striking or pushing off: soles lie flat where the clip stands.
   s.spec.sole_up = models::stance_sole_up(s.spec, m, motion::label_contacts(m, s.roles));
   s.spec.name = body.name;
   s.creature = "derived from the clip (" + std::to_string(s.roles.feet().size()) + " feet, " +
