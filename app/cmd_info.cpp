@@ -56,7 +56,15 @@ json describe(const std::string& input, const InfoOptions& o, const RoleOverride
                {"unsure", report.unit_unsure}, {"meters_per_unit", report.scale_factor}};
   j["up_axis"] = {{"name", report.up.name()}, {"detected", report.up_detected}, {"reason", report.up_reason}};
   j["ground_offset_m"] = report.ground_offset_m;
-  j["floor"] = {{"mode", report.floor.name()}, {"detected_from_file_zero_m", report.detected_floor_m}};
+  j["floor"] = {{"mode", report.floor.name()}, {"detected_from_file_zero_m", report.detected_floor_m},
+                {"tilt_deg", report.floor_tilt.fitted ? json(report.floor_tilt.angle_rad * 180 / kPi) : json()},
+                {"levelled", report.floor_levelled}, {"tilt", floor_tilt_text(report)}};
+  if (report.floor_levelled) {  // the turn normalisation made, so the canonical positions can be reproduced
+    const Vec3& up = report.floor_tilt.up;
+    const Vec3& pivot = report.floor_tilt.pivot;
+    j["floor"]["levelled_up"] = {up.x(), up.y(), up.z()};
+    j["floor"]["levelled_about_m"] = {pivot.x(), pivot.y(), pivot.z()};
+  }
   j["height_m"] = report.height_m;
   j["leg_length_m"] = leg_length(skel, roles);
   j["roles"] = json::array();
@@ -90,6 +98,7 @@ void print_text(const json& j) {
               j["up_axis"]["detected"].get<bool>() ? " (detected)" : "", j["up_axis"]["reason"].get<std::string>().c_str());
   std::printf("  normalised scaled ×%g to meters, Y-up, moved %+.4f m vertically onto the floor\n",
               j["unit"]["meters_per_unit"].get<double>(), j["ground_offset_m"].get<double>());
+  std::printf("  floor tilt %s\n", j["floor"]["tilt"].get<std::string>().c_str());
   std::printf("  height     %.3f m at rest; leg length %.3f m\n", j["height_m"].get<double>(), j["leg_length_m"].get<double>());
   std::printf("  roles\n");
   for (const json& r : j["roles"])

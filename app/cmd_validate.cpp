@@ -35,6 +35,7 @@ validate::Subject load_subject(const std::string& input, const std::string& give
   if (canonical) {  // Puppetry's own output, read as it is: its floor is its zero
     report.floor.mode = motion::FloorMode::File;
     if (m.frame_count() > 0) report.detected_floor_m = motion::floor_height(motion::forward_kinematics(m));
+    report.floor_tilt = motion::fit_floor_tilt(m);
   }
   const std::string creature = given_creature.empty() ? builtin_creature(input) : given_creature;
   return validate::subject_of(std::move(m), creature, fs::path(input).stem().string(), as_source);
@@ -115,6 +116,9 @@ validate::ClipAnalysis validate_clip(const ValidateRequest& o, const std::string
   validate::ReportInfo info{input, target.creature, o.source, target.dropped_frames};
   info.floor = frame.floor.name();
   info.detected_floor_m = frame.detected_floor_m;
+  info.floor_tilt = motion::floor_tilt_text(frame);
+  info.floor_tilt_deg = frame.floor_tilt.fitted ? frame.floor_tilt.angle_rad * 180 / motion::kPi : -1;
+  info.floor_levelled = frame.floor_levelled;
   if (frame.unit_unsure) {
     info.unit_doubt = frame.unit_reason;
     std::fprintf(stderr, "%s: unit %s\n", input.c_str(), frame.unit_reason.c_str());

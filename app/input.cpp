@@ -54,7 +54,7 @@ void FrameOptions::add_to(CLI::App& command) {
   command.add_option("--unit", unit, "Length unit of the file: m, cm, mm, inch, cmu (default: detected)");
   command.add_option("--up", up, "Up axis of the file: x, y, z, optionally signed (default: detected)");
   command.add_option("--floor", floor,
-                     "Where the floor is: detect (from the clip's lowest points), file (the file's own zero: retargeted "
+                     "Where the floor is: detect (from the clip's lowest points; a tilt of up to 3° its still feet show is levelled), file (the file's own zero: retargeted "
                      "outputs, game-engine clips) or a height in the file's unit")->capture_default_str();
 }
 

@@ -1,5 +1,5 @@
 add_library(puppetry_motion
-  bvh_read.cpp bvh_write.cpp contacts.cpp dual_quat.cpp edit.cpp file_io.cpp fk.cpp ik.cpp
+  bvh_read.cpp bvh_write.cpp contacts.cpp dual_quat.cpp edit.cpp file_io.cpp fk.cpp floor.cpp ik.cpp
   motion.cpp normalise.cpp positions_csv.cpp quat.cpp roles.cpp skeleton.cpp stats.cpp)
 add_library(puppetry::motion ALIAS puppetry_motion)
 set_target_properties(puppetry_motion PROPERTIES EXPORT_NAME motion OUTPUT_NAME puppetry_motion)

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/fk.h"
+#include "motion/floor.h"
 #include "motion/roles.h"
 
 namespace puppetry::motion {
@@ -229,6 +231,11 @@ Motion normalise(const Motion& m, const NormaliseOptions& options, NormaliseRepo
   if (r.up.axis != 1 || r.up.sign != 1) out = change_basis(out, to_y_up(r.up));
   r.height_m = rest_height(out.skeleton);
   r.floor = options.floor;
+  r.floor_tilt = fit_floor_tilt(out);
+  if (options.to_floor && options.floor.mode == FloorMode::Detect && why_not_levelled(r.floor_tilt).empty()) {
+    out = level_floor(out, r.floor_tilt);
+    r.floor_levelled = true;
+  }
   if (out.frame_count() > 0) r.detected_floor_m = floor_height(forward_kinematics(out));
   if (options.to_floor && out.frame_count() > 0) {
     r.ground_offset_m = options.floor.mode == FloorMode::Detect ? -r.detected_floor_m
@@ -238,6 +245,16 @@ Motion normalise(const Motion& m, const NormaliseOptions& options, NormaliseRepo
   }
   if (report) *report = r;
   return out;
+}
+
+std::string floor_tilt_text(const NormaliseReport& r) {
+  const FloorTilt& t = r.floor_tilt;
+  if (!t.fitted) return "not fitted (" + why_not_levelled(t) + ")";
+  char deg[48];
+  std::snprintf(deg, sizeof deg, "%.2f° ± %.2f°", t.angle_rad * 180 / kPi, t.uncertainty_rad * 180 / kPi);
+  if (r.floor_levelled) return std::string(deg) + ", levelled";
+  const std::string why = why_not_levelled(t);
+  return std::string(deg) + ", not levelled (" + (why.empty() ? "floor " + r.floor.name() : why) + ")";
 }
 
 }  // namespace puppetry::motion

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "motion/floor.h"
 #include "motion/motion.h"
 
 namespace puppetry::motion {
@@ -52,6 +53,10 @@ struct NormaliseReport {
   // Where the detected floor lies from the file's own zero, in meters (whatever the floor mode): a
   // clip that floats or sinks as a whole shows here.
   double detected_floor_m = 0;
+  // The floor's tilt found in the file (motion/floor.h), whatever the floor mode; under `detect` it
+  // is levelled where why_not_levelled finds nothing against it.
+  FloorTilt floor_tilt;
+  bool floor_levelled = false;
   double height_m = 0;          // rest-pose height in the canonical frame
 };
 
@@ -61,6 +66,8 @@ UpAxis detect_up_axis(const Motion& motion, std::string* reason = nullptr);
 // outside 1–2.3 m in every unit): the nearest is taken and the reason says so.
 LengthUnit detect_unit(const Motion& motion, const UpAxis& up, std::string* reason = nullptr, bool* unsure = nullptr);
 Motion normalise(const Motion& motion, const NormaliseOptions& options = {}, NormaliseReport* report = nullptr);
+// The floor's tilt in words: "0.90° ± 0.06°, levelled", "5.03° ± 1.60°, not levelled (over 3°: …)", …
+std::string floor_tilt_text(const NormaliseReport& report);
 
 // Rest-pose extent along the up axis, in the motion's own unit.
 double rest_height(const Skeleton& skeleton, const UpAxis& up = {});

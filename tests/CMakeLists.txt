@@ -3,7 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 add_executable(motion_tests
   motion/quat_test.cpp motion/bvh_test.cpp motion/bvh_malformed_test.cpp motion/fk_test.cpp motion/edit_test.cpp
-  motion/normalise_test.cpp motion/roles_test.cpp motion/contacts_test.cpp motion/ik_test.cpp)
+  motion/normalise_test.cpp motion/roles_test.cpp motion/contacts_test.cpp motion/ik_test.cpp motion/floor_test.cpp)
 target_link_libraries(motion_tests PRIVATE puppetry::motion puppetry::models GTest::gtest_main)
 target_compile_definitions(motion_tests PRIVATE PUPPETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PUPPETRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

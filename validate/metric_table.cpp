@@ -13,7 +13,7 @@ const std::vector<MetricSpec>& metric_table() {
       {"float", "kinematic", "m", "highest the body's lowest point (soles included) stays above the floor through a whole second", Grading::Above, 0.03, 0.08, Scale::None},
       {"foot_slip", "kinematic", "m/s", "median horizontal speed of each foot's stillest point within 2 cm (0.1·leg if less) of the floor", Grading::Above, 0.05, 0.35, Scale::FroudeSpeed},
       {"skate_ratio", "kinematic", "", "fraction of those frames in which it slides faster than 0.1·√(g·leg)", Grading::Above, 0.15, 0.85, Scale::None},
-      {"jitter", "kinematic", "g·√(g/leg)", "95th percentile of the mean joint jerk (differences over about 1/60 s)", Grading::Above, 40, 150, Scale::None},
+      {"jitter", "kinematic", "g·√(g/leg)", "median over frames of the mean joint jerk (differences over about 1/60 s)", Grading::Above, 60, 120, Scale::None},
       {"joint_limits", "kinematic", "", "fraction of frames with a hinge over 2° beyond its range", Grading::Above, 0.01, 0.1, Scale::None},
       {"residual_force", "dynamic", "m·g", "90th percentile of the root force the contacts cannot provide", Grading::Above, 0.35, 1.5, Scale::None},
       {"residual_moment", "dynamic", "m·g·leg", "90th percentile of the root moment the contacts cannot provide", Grading::Above, 0.35, 1.0, Scale::None},

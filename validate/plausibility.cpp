@@ -132,8 +132,10 @@ void kinematic_metrics(const Evidence& e, ClipAnalysis& a) {
   double skating = 0;
   for (double v : slip_speed) skating += v > 0.1 * speed_scale;
   a.metrics.push_back(grade("skate_ratio", slip_speed.empty() ? 0 : skating / slip_speed.size()));
-  // Jitter: joint jerk, in units of g·√(g/leg), 95th percentile over frames of the mean over points.
-  // Differences over about 1/60 s whatever the frame rate, so 120 fps capture noise is not jerk.
+  // Jitter: joint jerk, in units of g·√(g/leg), the median over frames of the mean over points: noise
+  // jerks every frame, a foot striking the floor only a few (a clean run's 95th percentile is 60,
+  // its median 8). Differences over about 1/60 s whatever the frame rate, so 120 fps capture noise is
+  // not jerk. 1 mm of white noise on every point of a 1 m leg reads about 50.
   const int k = std::max(1, static_cast<int>(std::lround(1.0 / 60 / e.dt)));
   const double h = k * e.dt;
   std::vector<double> jerk(a.frames, 0);
@@ -146,7 +148,7 @@ void kinematic_metrics(const Evidence& e, ClipAnalysis& a) {
     }
     jerk[f] = sum / e.poses.points() / (kG * std::sqrt(kG / e.leg_m));
   }
-  Metric jit = grade("jitter", motion::percentile(jerk, 0.95));
+  Metric jit = grade("jitter", motion::percentile(jerk, 0.5));
   mark_worst(jit, jerk, e.half_window);
   a.metrics.push_back(jit);
   a.metrics.push_back(joint_limits_metric(e.replay, e.m.skeleton, e.half_window));

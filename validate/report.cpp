@@ -123,7 +123,10 @@ std::string report_json(const ClipAnalysis& a, const ReportInfo& info) {
   j["creature"] = info.creature;
   if (!info.source.empty()) j["source"] = info.source;
   if (info.dropped_leading_frames > 0) j["dropped_leading_frames"] = info.dropped_leading_frames;
-  j["floor"] = {{"mode", info.floor}, {"detected_from_file_zero_m", info.detected_floor_m}};
+  j["floor"] = {{"mode", info.floor}, {"detected_from_file_zero_m", info.detected_floor_m},
+                {"tilt_deg", info.floor_tilt_deg >= 0 ? nlohmann::json(info.floor_tilt_deg) : nlohmann::json()},
+                {"levelled", info.floor_levelled}};
+  if (!info.floor_tilt.empty()) j["floor"]["tilt"] = info.floor_tilt;
   if (!info.unit_doubt.empty()) j["unit_doubt"] = info.unit_doubt;
   if (!info.sheet_png.empty()) j["contact_sheet"] = "in report.html";
   if (!info.sheet_missing.empty()) j["contact_sheet_missing"] = info.sheet_missing;
@@ -184,7 +187,8 @@ std::string report_html(const ClipAnalysis& a, const ReportInfo& info, const mot
                                               " dropped: a jump cuts them off from the take)"
                                         : "") +
        "</p>\n<p>floor: " + metrics::svg_escape(info.floor) + " · the detected floor lies " + fmt(100 * info.detected_floor_m, "%+.1f") +
-       " cm from the file's own zero" + (info.unit_doubt.empty() ? "" : " · <b>unit: " + metrics::svg_escape(info.unit_doubt) + "</b>") +
+       " cm from the file's own zero" + (info.floor_tilt.empty() ? "" : " · its tilt: " + metrics::svg_escape(info.floor_tilt)) +
+       (info.unit_doubt.empty() ? "" : " · <b>unit: " + metrics::svg_escape(info.unit_doubt) + "</b>") +
        "</p>\n";
   h += "<p>verdict: <span class=\"badge " + std::string(verdict_name(a.verdict)) + "\">" + verdict_name(a.verdict) + "</span>";
   if (a.survived_frames.size() == 2) {

@@ -15,6 +15,9 @@ struct ReportInfo {
   int dropped_leading_frames = 0;      // frames cut from the clip's start before the analysis (a jump)
   std::string floor = "detect";        // the floor mode it was read with (motion::Floor::name())
   double detected_floor_m = 0;         // where the detected floor lies from the file's own zero
+  std::string floor_tilt = "";         // the floor's tilt in the file and what was done (motion::floor_tilt_text)
+  double floor_tilt_deg = -1;          // the fitted tilt, negative when it could not be fitted
+  bool floor_levelled = false;
   std::string unit_doubt = "";         // why the detected length unit may be wrong ("" when sure or given)
   // The body seen: a contact sheet (PNG bytes) and what it shows, or why there is none.
   std::string sheet_png = "", sheet_caption = "", sheet_missing = "";  // initialised: the tests brace-initialise the first fields

@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "../reference_fk.h"
 #include "../test_data.h"
 #include "cli.h"
@@ -93,6 +95,16 @@ TEST(CliShared, CsvPositionsAgreeWithIndependentFkOnEveryFile) {
     const Result info = run("info --json " + path);
     ASSERT_EQ(info.status, 0) << info.err;
     const double scale = json_number(info.out, "meters_per_unit"), ground = json_number(info.out, "ground_offset_m");
+    // A floor found tilted is levelled: the positions turn about the footholds' middle before the drop.
+    const nlohmann::json floor = nlohmann::json::parse(info.out).at(0).at("floor");
+    Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+    if (floor.at("levelled").get<bool>()) {
+      const auto& up = floor.at("levelled_up");
+      const auto& about = floor.at("levelled_about_m");
+      level = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(up[0], up[1], up[2]), Eigen::Vector3d::UnitY());
+      pivot = Eigen::Vector3d(about[0], about[1], about[2]);
+    }
     const Result conv = run("convert " + path + " -o " + csv);
     ASSERT_EQ(conv.status, 0) << conv.err;
     const puppetry::test::ReferencePoses ref = puppetry::test::reference_fk(path);
@@ -114,7 +126,7 @@ TEST(CliShared, CsvPositionsAgreeWithIndependentFkOnEveryFile) {
       if (point < static_cast<int>(ref.joint_names.size())) {
         ASSERT_EQ(joint, ref.joint_names[point]);
       }
-      const Eigen::Vector3d expected = scale * ref.frames[f][point] + Eigen::Vector3d(0, ground, 0);
+      const Eigen::Vector3d expected = pivot + level * (scale * ref.frames[f][point] - pivot) + Eigen::Vector3d(0, ground, 0);
       worst = std::max(worst, (Eigen::Vector3d(std::stod(x), std::stod(y), std::stod(z)) - expected).norm());
       ++rows;
     }

@@ -33,14 +33,15 @@ struct Subject {
   motion::Motion motion;
 };
 
-Subject dog_gait(const std::string& gait) {
-  Subject s{models::load_creature("dog"), {}};
+Subject gait_subject(const std::string& creature, const std::string& gait) {
+  Subject s{models::load_creature(creature), {}};
   models::GaitOptions o;
   o.gait = gait;
   o.seconds = 6;
   s.motion = models::generate_gait(s.creature, o).motion;
   return s;
 }
+Subject dog_gait(const std::string& gait) { return gait_subject("dog", gait); }
 Subject dog_walk() { return dog_gait("walk"); }
 
 validate::ClipAnalysis analyse(const Subject& s, const motion::Motion& m, bool simulate = false, bool corrected = true) {
@@ -177,6 +178,18 @@ TEST(Plausibility, JitterIsJitter) {
   EXPECT_EQ(verdict_of(analyse(s, m), "jitter"), validate::Verdict::Fail);
 }
 
+// A run's feet strike the floor hard (its 95th-percentile jerk once warned): jerk at a few frames
+// is an impact, jerk at most frames is noise. 2 mm of noise on the same run is caught.
+TEST(Plausibility, AFootStrikeIsNotJitterButNoiseIs) {
+  const Subject s = gait_subject("human", "run");
+  EXPECT_EQ(verdict_of(analyse(s, s.motion), "jitter"), validate::Verdict::Pass);
+  motion::Motion m = s.motion;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.002);
+  for (int f = 0; f < m.frame_count(); ++f) m.translation(f, 0) += motion::Vec3(noise(rng), noise(rng), noise(rng));
+  EXPECT_GE(verdict_of(analyse(s, m), "jitter"), validate::Verdict::Warn);
+}
+
 TEST(Plausibility, AKneeBentBackwardsBreaksTheJointLimits) {
   const Subject s = dog_walk();
   EXPECT_EQ(verdict_of(analyse(s, s.motion), "joint_limits"), validate::Verdict::Pass);
@@ -213,11 +226,7 @@ TEST(Plausibility, AStandingDogTippedOverItsLeftPawsIsOffBalance) {
 }
 
 TEST(Plausibility, ARunsFlightsAreBallisticAndInSlowMotionTheyAreNot) {
-  Subject s{models::load_creature("human"), {}};
-  models::GaitOptions o;
-  o.gait = "run";
-  o.seconds = 6;
-  s.motion = models::generate_gait(s.creature, o).motion;
+  const Subject s = gait_subject("human", "run");
   const validate::ClipAnalysis run = analyse(s, s.motion);
   ASSERT_TRUE(run.find("flight_consistency")->applicable);
   EXPECT_LT(run.find("flight_consistency")->value, 2.0);
