@@ -99,7 +99,7 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
   t.support_polygon_m.assign(t.frames, {});
   const int root = c.body_of_joint[0];
   std::vector<Eigen::Matrix<double, 6, 1>> wrenches(t.frames);
-  std::vector<std::vector<FloorPoint>> supports(t.frames);
+  std::vector<std::vector<FloorPoint>> supports(t.frames), stands(t.frames);
   t.hinges = m->nv - 6;
   t.hinge_torque_nm.assign(static_cast<size_t>(t.frames) * t.hinges, 0);
   ContactFitOptions fo;
@@ -114,12 +114,15 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
     Eigen::Matrix<double, 6, 1> needed;
     for (int i = 0; i < 6; ++i) needed[i] = d->qfrc_inverse[i];
     // The support polygon takes every sole near the floor: the labels leave out slow or rolling
-    // feet. The contact fit takes the labelled ones.
-    std::vector<FloorPoint> support;
+    // feet. The contact fit takes the labelled ones. Where the clip's zero-moment point may lie also
+    // takes the labelled feet: a captured foot stands 2-5 cm over a floor read from its toe tips (the
+    // rollouts' shift keeps to the soles near the floor, which the simulated body stands on).
+    std::vector<FloorPoint> support, standing;
     std::vector<FloorContact> contacts;
     for (int k = 0; k < t.feet; ++k) {
       for (const SoleEnd& e : sole_ends(c, m.get(), d.get(), k)) {
         if (e.height_m < o.support_height_m) support.push_back({e.x_m, e.y_m});
+        if (e.height_m < o.support_height_m || labels.in_contact(k, f)) standing.push_back({e.x_m, e.y_m});
       }
       if (!labels.in_contact(k, f)) continue;
       for (FloorContact& fc : sole_floor_contacts(c, m.get(), d.get(), k)) contacts.push_back(std::move(fc));
@@ -127,6 +130,7 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
     wrenches[f] = world_wrench(d.get(), root, needed);
     t.needed_force_n[f] = needed.head<3>().norm();
     supports[f] = support;
+    stands[f] = standing;
     const ContactFit fit = fit_contact_forces(contacts, Eigen::Map<const Eigen::VectorXd>(d->qfrc_inverse, m->nv), fo);
     for (size_t ci = 0; ci < contacts.size(); ++ci) {
       t.contact_force_n[static_cast<size_t>(f) * t.feet + contacts[ci].foot] += fit.forces[ci].norm();
@@ -147,10 +151,10 @@ InverseDynamicsTrace inverse_dynamics(const Creature& c, const motion::Motion& m
     const int a = std::max(0, f - half), b = std::min(t.frames - 1, f + half);
     for (int g = a; g <= b; ++g) w += wrenches[g] / (b - a + 1);
     t.support_polygon_m[f] = convex_hull(supports[f]);
-    if (supports[f].empty() || w[2] < 0.2 * t.weight_n) continue;
+    if (w[2] < 0.2 * t.weight_n) continue;
     const FloorPoint zmp{-w[4] / w[2], w[3] / w[2]};
-    t.zmp_m[2 * f] = zmp[0], t.zmp_m[2 * f + 1] = zmp[1];
-    t.zmp_outside_m[f] = distance_outside_hull_m(supports[f], zmp);
+    if (!supports[f].empty()) t.zmp_m[2 * f] = zmp[0], t.zmp_m[2 * f + 1] = zmp[1];
+    if (!stands[f].empty()) t.zmp_outside_m[f] = distance_outside_hull_m(stands[f], zmp);
   }
   return t;
 }

@@ -28,11 +28,11 @@ struct InverseDynamicsTrace {
   std::vector<double> contact_force_n;       // [frame * feet + foot]: fitted contact force magnitude
   std::vector<double> friction_demand;       // per frame: |net tangential| / net normal force of the feet (0 nearly airborne)
   std::vector<double> joint_torque_nm;       // per frame: largest |hinge torque|
-  // Per frame: how far the zero-moment point of the wrench the motion needs lies outside the
-  // support polygon of the soles near the floor (0 inside); NaN with none or under 20% body weight.
+  // Per frame: how far the zero-moment point of the wrench the motion needs lies outside the hull
+  // of the soles near the floor and the labelled feet (0 inside); NaN with none or under 20% body weight.
   std::vector<double> zmp_outside_m;
-  std::vector<double> zmp_m;                 // [frame * 2]: that point on the floor (MuJoCo x, y); NaN where the distance is
-  std::vector<std::vector<FloorPoint>> support_polygon_m;  // per frame: the hull of those soles (counter-clockwise)
+  std::vector<double> zmp_m;                 // [frame * 2]: that point on the floor (MuJoCo x, y); NaN with no sole near the floor
+  std::vector<std::vector<FloorPoint>> support_polygon_m;  // per frame: the hull of the soles near the floor (counter-clockwise)
   int hinges = 0;
   std::vector<double> hinge_torque_nm;       // [frame * hinges + i]: the torques that, with the fitted contacts, make the motion
 };

@@ -7,6 +7,7 @@
 #include "models/creature.h"
 #include "models/gait.h"
 #include "motion/contacts.h"
+#include "motion/edit.h"
 #include "motion/error.h"
 #include "sim/dynamics.h"
 #include "sim/tracking.h"
@@ -51,6 +52,20 @@ TEST(InverseDynamics, StandingNeedsNoHandOfGod) {
     double carried = 0;
     for (int k = 0; k < t.feet; ++k) carried += t.contact_force_n[60 * t.feet + k];
     EXPECT_NEAR(carried / t.weight_n, 1.0, 0.05) << creature;
+  }
+}
+
+// A foot labelled down supports the clip though its sole stands over the 3 cm band: captured feet
+// stand 2-5 cm over a floor read from toe tips that dip at push-off. A dog standing 5 cm up keeps its
+// zero-moment point over its paws; the support polygon the rollouts shift over stays the soles near the floor.
+TEST(InverseDynamics, ALabelledFootSupportsTheClipStandingAboveTheBand) {
+  const Case c = make("dog", "idle", 3);
+  const motion::Motion up = motion::translate(c.motion, motion::Vec3(0, 0.05, 0));
+  const sim::InverseDynamicsTrace t = sim::inverse_dynamics(c.model, up, labels_of(c, c.motion));
+  for (int f = 0; f < t.frames; f += 10) {
+    SCOPED_TRACE(f);
+    EXPECT_EQ(t.zmp_outside_m[f], 0);
+    EXPECT_TRUE(t.support_polygon_m[f].empty());
   }
 }
 
