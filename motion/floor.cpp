@@ -55,6 +55,7 @@ FloorTilt fit_floor_tilt(const Motion& motion) {
   const double leg_m = std::max(0.05, leg_length(motion.skeleton, roles));
   const double still_m_s = 0.1 * std::sqrt(kG * leg_m);
   const double dt = motion.frame_time_s;
+  const int first = std::max(1, leading_jump_frames(motion));
   // One foothold per stance (a run of frames the foot stands still), its mean: a dog standing idle
   // for 3 s stands its paws a centimetre higher than it walks, and would outweigh every step after.
   std::vector<Foothold> holds;
@@ -69,7 +70,7 @@ FloorTilt fit_floor_tilt(const Motion& motion) {
       }
       sum.setZero(), run = 0;
     };
-    for (int f = std::max(1, leading_jump_frames(motion)); f + 1 < motion.frame_count(); ++f) {
+    for (int f = first; f + 1 < motion.frame_count(); ++f) {
       // Still, not labelled: the labels read heights, which a tilted floor changes along the walk.
       if ((poses.position(f + 1, feet[k]) - poses.position(f - 1, feet[k])).norm() / (2 * dt) > still_m_s) {
         close_run();
