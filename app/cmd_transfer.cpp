@@ -17,9 +17,11 @@
 #include "motion/error.h"
 #include "retarget/cpu.h"
 #include "motion/bvh.h"
+#include "motion/file_io.h"
 #include "retarget/neural_retarget.h"
 #include "retarget/stream.h"
 #include "transfer/retarget.h"
+#include "transfer/source.h"
 
 namespace puppetry::app {
 
@@ -32,6 +34,8 @@ extern "C" void on_transfer_interrupt(int) { g_stop.store(true); }
 
 struct TransferCommand {
   std::string models, from = "human", to = "dog", method = "lst", source_model, target_model;
+  std::vector<std::string> real;  // real clips of the source species (files or folders)
+  FrameOptions frame;             // how they are read
   retarget::TransferTrainOptions train;
   int threads = 0;
   bool resume = false;
@@ -71,6 +75,19 @@ void configure(const std::string& method, retarget::TransferSpec& spec, retarget
   }
 }
 
+// Every species' transfer goes to and from the human: dog -> hexapod is dog -> human -> hexapod.
+constexpr char kHub[] = "human";
+
+// The species a body stands for, by its feet: the autoencoders are the built-in creatures'.
+std::string species_of(const transfer::Body& body) {
+  switch (body.roles.feet().size()) {
+    case 2: return "human";
+    case 4: return "dog";
+    case 6: return "hexapod";
+    default: throw motion::Error(body.name + ": no neural model for a creature with " + std::to_string(body.roles.feet().size()) + " feet");
+  }
+}
+
 std::string minutes_seconds(double s) {
   const int total = static_cast<int>(std::lround(std::max(0.0, s)));
   char buf[32];
@@ -97,12 +114,28 @@ int run_train_transfer(TransferCommand& o) {
   retarget::ProceduralPairOptions po;
   po.fps = source.spec.fps;
   po.aligned = aligned;
-  const std::vector<retarget::PairedClip> pairs =
-      retarget::procedural_pairs(models::load_creature(o.from), models::load_creature(o.to), po);
+  // The real clips first: a wrong one is refused before the pairs are made.
+  std::vector<retarget::PairedClip> real;
+  for (const std::string& file : motion::bvh_files(o.real)) {
+    const transfer::Source s = transfer::prepare_source(load_canonical(file, o.frame), file);
+    if (species_of(s.body) != o.from) throw motion::Error("--real " + file + ": a " + species_of(s.body) + ", not a " + o.from);
+    try {
+      real.push_back(retarget::real_pair(fs::path(file).stem().string(), s.motion, s.body, source, o.from, o.to));
+    } catch (const motion::Error& e) {
+      throw motion::Error("--real " + file + ": " + e.what());
+    }
+    if (real.back().source.frame_count() < target.spec.window_frames)
+      throw motion::Error("--real " + file + ": " + std::to_string(real.back().source.frame_count()) + " frames at the models' pace, under one " +
+                          std::to_string(target.spec.window_frames) + "-frame window");
+  }
+  std::vector<retarget::PairedClip> pairs = retarget::procedural_pairs(models::load_creature(o.from), models::load_creature(o.to), po);
+  const size_t procedural = pairs.size();
+  pairs.insert(pairs.end(), std::make_move_iterator(real.begin()), std::make_move_iterator(real.end()));
   torch::manual_seed(o.train.seed);
   retarget::TransferModel model = retarget::make_transfer_model(spec);
-  std::fprintf(stderr, "train-transfer: %s, %s -> %s, %zu procedural pairs%s, %d threads\n", o.method.c_str(), o.from.c_str(),
-               o.to.c_str(), pairs.size(), aligned ? " in step" : " not in step (independent clips)", torch::get_num_threads());
+  std::fprintf(stderr, "train-transfer: %s, %s -> %s, %zu procedural pairs%s, %zu real clips, %d threads\n", o.method.c_str(), o.from.c_str(),
+               o.to.c_str(), procedural, aligned ? " in step" : " not in step (independent clips)", pairs.size() - procedural,
+               torch::get_num_threads());
   const bool tty = isatty(fileno(stderr));
   double last_line = -1e9;
   auto progress = [&](const retarget::TransferProgress& p) {
@@ -118,6 +151,8 @@ int run_train_transfer(TransferCommand& o) {
   const retarget::TransferSummary summary = retarget::train_transfer(model, source, target, pairs, o.train, o.resume, progress);
   std::signal(SIGINT, previous);
   if (tty) std::fprintf(stderr, "\n");
+  if (pairs.size() > procedural)
+    std::fprintf(stderr, "train-transfer: %d windows of the real clips trained on\n", summary.real_windows);
   if (summary.interrupted) {
     std::fprintf(stderr, "train-transfer: interrupted; the state is in %s: run the same command with --resume to go on\n",
                  o.train.checkpoint_path.c_str());
@@ -144,19 +179,6 @@ int run_train_transfer(TransferCommand& o) {
   return kExitOk;
 }
 
-// Every species' transfer goes to and from the human: dog -> hexapod is dog -> human -> hexapod.
-constexpr char kHub[] = "human";
-
-// The species a body stands for, by its feet: the autoencoders are the built-in creatures'.
-std::string species_of(const transfer::Body& body) {
-  switch (body.roles.feet().size()) {
-    case 2: return "human";
-    case 4: return "dog";
-    case 6: return "hexapod";
-    default: throw motion::Error(body.name + ": no neural model for a creature with " + std::to_string(body.roles.feet().size()) + " feet");
-  }
-}
-
 }  // namespace
 
 Runner add_train_transfer_command(CLI::App& app) {
@@ -169,6 +191,11 @@ Runner add_train_transfer_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--source-model", o->source_model, "The source's autoencoder (default MODELS/FROM.pmodel)");
   cmd->add_option("--target-model", o->target_model, "The target's autoencoder (default MODELS/TO.pmodel)");
+  cmd->add_option("--real", o->real,
+                  "Real clips of the source species (BVH files or folders) trained on beside the pairs: their kinematic carry onto "
+                  "the target gives the footfalls and the root's travel, never the poses");
+  cmd->add_option("--real-weight", o->train.real_weight, "Weight of the real clips' windows")->capture_default_str();
+  o->frame.add_to(*cmd);
   cmd->add_option("--epochs", o->train.epochs, "Epochs (0: as many as --minutes allow)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--minutes", o->train.minutes, "Wall-clock budget (0: none)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", o->train.batch, "Windows per step")->capture_default_str();

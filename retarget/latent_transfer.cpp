@@ -63,7 +63,8 @@ TransferSpec spec_from_json(const json& j) {
 json record_json(const TransferRecord& r) {
   return {{"steps", r.steps}, {"epochs", r.epochs}, {"best_epoch", r.best_epoch}, {"pairs", r.pairs},
           {"validation_pairs", r.validation_pairs}, {"seconds", r.seconds},
-          {"best_validation_mpjpe_percent", r.best_validation_mpjpe_percent}, {"seed", r.seed}, {"losses", r.losses}};
+          {"best_validation_mpjpe_percent", r.best_validation_mpjpe_percent}, {"seed", r.seed}, {"losses", r.losses},
+          {"real_clips", r.real_clips}};
 }
 
 TransferRecord record_from_json(const json& j) {
@@ -77,6 +78,7 @@ TransferRecord record_from_json(const json& j) {
   r.best_validation_mpjpe_percent = j.at("best_validation_mpjpe_percent").get<double>();
   r.seed = j.at("seed").get<unsigned long long>();
   r.losses = j.at("losses").get<std::string>();
+  r.real_clips = j.value("real_clips", 0);
   return r;
 }
 
@@ -162,6 +164,7 @@ void TransferTrainOptions::validate() const {
   for (double w : {latent_weight, motion_weight, root_weight, fk_weight, contact_weight, weight_decay})
     if (!(w >= 0)) throw motion::Error("train-transfer: loss weights and weight decay must not be negative");
   if (latent_weight + motion_weight + fk_weight + contact_weight <= 0) throw motion::Error("train-transfer: every loss is off");
+  if (!(real_weight >= 0)) throw motion::Error("train-transfer: --real-weight must not be negative");
 }
 
 namespace {
@@ -200,6 +203,7 @@ struct SideWindow {
 struct WindowData {
   SideWindow source, target;
   torch::Tensor condition;  // [Cc, L]
+  bool real = false;        // of a real clip (PairedClip::real): its target's contacts and root only
 };
 
 class TransferTrainer {
@@ -218,14 +222,21 @@ class TransferTrainer {
     for (AeModel* ae : {&source, &target})
       for (auto& p : ae->net->parameters()) p.set_requires_grad(shared_);
     torch::NoGradGuard no_grad;
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      const bool held_out = i % 7 == 3;
+    // The procedural pairs: every seventh held out to choose the epoch by. Real clips are all
+    // trained on (their targets are no truth to choose by); held-out real files are the caller's.
+    int procedural = 0, procedural_trained = 0;
+    for (const PairedClip& pair : pairs) {
+      const bool held_out = !pair.real && procedural++ % 7 == 3;
       (held_out ? validation_ : train_).push_back({});
-      add_windows(pairs[i], held_out ? validation_.back() : train_.back(), held_out);
-      if (!held_out) target_.height_m += body_height_m(pairs[i].target), source_.height_m += body_height_m(pairs[i].source);
+      add_windows(pair, held_out ? validation_.back() : train_.back(), held_out);
+      if (held_out || pair.real) continue;
+      target_.height_m += body_height_m(pair.target), source_.height_m += body_height_m(pair.source), ++procedural_trained;
     }
-    for (Side* side : {&source_, &target_}) side->height_m /= std::max<size_t>(1, train_.size());
+    if (procedural_trained == 0 || validation_.empty()) throw motion::Error("train-transfer: needs at least 2 procedural pairs (one is held out)");
+    if (shared_ && procedural != static_cast<int>(pairs.size())) throw motion::Error("train-transfer: a shared latent space trains on procedural pairs only");
+    for (Side* side : {&source_, &target_}) side->height_m /= procedural_trained;
     model_.record.pairs = static_cast<int>(train_.size()), model_.record.validation_pairs = static_cast<int>(validation_.size());
+    model_.record.real_clips = static_cast<int>(pairs.size()) - procedural;
   }
 
   ~TransferTrainer() {
@@ -241,6 +252,7 @@ class TransferTrainer {
       for (const WindowData& w : clip) windows.push_back(&w);
     if (windows.empty()) throw motion::Error("train-transfer: the pairs are shorter than a window");
     summary.train_windows = static_cast<int>(windows.size());
+    for (const WindowData* w : windows) summary.real_windows += w->real;
     if (resume) restore(); else start(windows);
     summary.resumed = resume;
     const int batch = std::min<int>(o_.batch, static_cast<int>(windows.size()));
@@ -300,9 +312,9 @@ class TransferTrainer {
     model_.record.steps = adam_.steps(), model_.record.epochs = epoch_, model_.record.seconds = elapsed();
     model_.record.best_epoch = best_epoch_, model_.record.best_validation_mpjpe_percent = best_validation_;
     model_.record.seed = o_.seed;
-    char losses[200];
-    std::snprintf(losses, sizeof losses, "latent %g, motion %g, root %g, fk %g, contact %g", o_.latent_weight, o_.motion_weight,
-                  o_.root_weight, o_.fk_weight, o_.contact_weight);
+    char losses[240];
+    std::snprintf(losses, sizeof losses, "latent %g, motion %g, root %g, fk %g, contact %g, real clips %g", o_.latent_weight, o_.motion_weight,
+                  o_.root_weight, o_.fk_weight, o_.contact_weight, o_.real_weight);
     model_.record.losses = losses;
     summary.curve = curve_, summary.best_epoch = best_epoch_;
     return summary;
@@ -353,6 +365,7 @@ class TransferTrainer {
       w.source = side_window(source_, s, sc, start);
       w.target = side_window(target_, t, tc, start);
       w.condition = latent_condition(cond.narrow(1, start, window_), n);
+      w.real = pair.real;
       out.push_back(std::move(w));
     }
   }
@@ -360,8 +373,12 @@ class TransferTrainer {
   void start(const std::vector<const WindowData*>& windows) {
     planned_epochs_ = o_.minutes > 0 ? 0 : o_.epochs;
     if (shared_) return;
+    // The target's scales from the pairs alone: a real clip's target latent is its carry's, no truth.
     std::vector<torch::Tensor> s, t;
-    for (const WindowData* w : windows) s.push_back(w->source.latent), t.push_back(w->target.latent);
+    for (const WindowData* w : windows) {
+      s.push_back(w->source.latent);
+      if (!w->real) t.push_back(w->target.latent);
+    }
     auto stats = [](const std::vector<torch::Tensor>& parts, torch::Tensor& mean, torch::Tensor& std) {
       const torch::Tensor all = torch::cat(parts, 1);
       mean = all.mean(1), std = all.std(1).clamp_min(1e-3);
@@ -373,8 +390,10 @@ class TransferTrainer {
 
   // The motion-space loss of `latent` decoded by `side` against the windows' truth: features (the
   // root's and travel's channels weighed extra), FK positions, and the truth's down feet.
+  // `real`: the truth is a real clip's kinematic carry, no truth of its poses: only the root's and
+  // travel's channels and the contacts are held to it.
   torch::Tensor decoded_loss(const Side& side, const torch::Tensor& latent, const std::vector<const SideWindow*>& truth_windows,
-                             double* mpjpe_m = nullptr) const {
+                             double* mpjpe_m = nullptr, bool real = false) const {
     std::vector<torch::Tensor> raw, offsets, contact;
     for (const SideWindow* w : truth_windows) raw.push_back(w->features), offsets.push_back(w->offsets), contact.push_back(w->contact);
     const AeModel& ae = *side.ae;
@@ -383,14 +402,15 @@ class TransferTrainer {
     const torch::Tensor out = ae.net->decode(latent, ae.net->normalise_offsets(bones));
     const torch::Tensor err = (out - truth).pow(2) * ae.net->varying().view({1, -1, 1});
     torch::Tensor loss = torch::zeros({});
-    if (o_.motion_weight > 0) loss = loss + o_.motion_weight * (err.mean() + o_.root_weight * err.index_select(1, side.root_channels).mean());
+    if (o_.motion_weight > 0)
+      loss = loss + o_.motion_weight * ((real ? 0 : 1) * err.mean() + o_.root_weight * err.index_select(1, side.root_channels).mean());
     const int64_t B = truth.size(0), T = truth.size(2), J = static_cast<int64_t>(side.parents.size());
     const torch::Tensor out_raw = ae.net->denormalise(out).view({B, -1, kDualQuatChannels, T});
     const torch::Tensor truth_dq = truth_raw.view({B, -1, kDualQuatChannels, T});
     const torch::Tensor b3 = bones.view({B, -1, 3});
     const torch::Tensor p_out = fk_positions(out_raw, b3, side.parents), p_truth = fk_positions(truth_dq, b3, side.parents);
     const double h2 = side.height_m * side.height_m;
-    if (o_.fk_weight > 0) loss = loss + o_.fk_weight * torch::mse_loss(p_out, p_truth) / h2;
+    if (o_.fk_weight > 0 && !real) loss = loss + o_.fk_weight * torch::mse_loss(p_out, p_truth) / h2;
     if (mpjpe_m) *mpjpe_m = (p_out - p_truth).norm(2, 2).mean().item<double>();
     if (o_.contact_weight > 0 && !side.feet.empty()) {
       const torch::Tensor feet = torch::tensor(std::vector<int64_t>(side.feet.begin(), side.feet.end()), torch::kLong);
@@ -416,8 +436,20 @@ class TransferTrainer {
     return loss;
   }
 
-  // A batch's loss; `mpjpe_m` (validation) receives the decoded target's MPJPE.
-  torch::Tensor loss_of(const std::vector<const WindowData*>& batch, double* mpjpe_m = nullptr) const {
+  // A batch's loss, its procedural and real windows each by their own terms, weighed by count.
+  torch::Tensor loss_of(const std::vector<const WindowData*>& batch) const {
+    std::vector<const WindowData*> procedural, real;
+    for (const WindowData* w : batch) (w->real ? real : procedural).push_back(w);
+    if (real.empty()) return loss_of_kind(procedural);
+    const torch::Tensor r = o_.real_weight * loss_of_kind(real, nullptr, true);
+    if (procedural.empty()) return r;
+    return (static_cast<double>(procedural.size()) * loss_of_kind(procedural) + static_cast<double>(real.size()) * r) /
+           static_cast<double>(batch.size());
+  }
+
+  // The loss of windows of one kind; `mpjpe_m` (validation) receives the decoded target's MPJPE.
+  // A real window has no latent term: its target's latent is the kinematic carry's, no truth.
+  torch::Tensor loss_of_kind(const std::vector<const WindowData*>& batch, double* mpjpe_m = nullptr, bool real = false) const {
     std::vector<const SideWindow *> sources, targets;
     std::vector<torch::Tensor> cs;
     for (const WindowData* w : batch) sources.push_back(&w->source), targets.push_back(&w->target), cs.push_back(w->condition);
@@ -441,10 +473,10 @@ class TransferTrainer {
     }
     const torch::Tensor predicted = model_.net->forward(stack(sources, true), torch::stack(cs));
     torch::Tensor loss = torch::zeros({});
-    if (o_.latent_weight > 0)
+    if (o_.latent_weight > 0 && !real)
       loss = loss + o_.latent_weight * torch::mse_loss(model_.net->normalise_target(predicted), model_.net->normalise_target(stack(targets, true)));
     if (!decode) return loss;
-    return loss + decoded_loss(target_, predicted, targets, mpjpe_m);
+    return loss + decoded_loss(target_, predicted, targets, mpjpe_m, real);
   }
 
   double validation_mpjpe_percent() const {
@@ -454,7 +486,7 @@ class TransferTrainer {
     for (const auto& clip : validation_)
       for (const WindowData& w : clip) {
         double m = 0;
-        loss_of({&w}, &m);
+        loss_of_kind({&w}, &m);
         sum += m, ++n;
       }
     return n ? 100 * sum / n / target_.height_m : 0;

@@ -32,6 +32,7 @@ struct TransferSpec {
 struct TransferRecord {
   long long steps = 0;
   int epochs = 0, best_epoch = 0, pairs = 0, validation_pairs = 0;
+  int real_clips = 0;  // real clips trained on beside the procedural pairs
   double seconds = 0, best_validation_mpjpe_percent = 0;
   unsigned long long seed = 0;
   std::string losses;  // the loss weights, for the record
@@ -68,6 +69,7 @@ struct TransferTrainOptions {
   double root_weight = 10;      // extra on the root's and the travel's channels (root velocity)
   double fk_weight = 100;       // joint positions by FK, in heights
   double contact_weight = 100;  // the truth's down feet: height and velocity as the truth's, in heights
+  double real_weight = 1;       // on a real clip's windows (PairedClip::real: root, travel and contacts only)
   unsigned long long seed = 1;
   std::string checkpoint_path;             // written atomically after epochs (every 30 s) and on a stop
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler to stop after the current step
@@ -88,6 +90,7 @@ struct TransferSummary {
   std::vector<TransferEpoch> curve;
   bool interrupted = false, resumed = false;
   int best_epoch = 0, train_windows = 0;
+  int real_windows = 0;  // of the real clips
 };
 
 // Trains `model` (make_transfer_model) on `pairs` through the frozen autoencoders (a shared space:

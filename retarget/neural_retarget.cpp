@@ -37,6 +37,30 @@ motion::Motion onto_species(const motion::Motion& source, const transfer::Body& 
 
 }  // namespace
 
+motion::Motion paced_species_clip(const motion::Motion& source, const transfer::Body& sb, const AeModel& source_ae,
+                                  const transfer::Body& species, const transfer::Body& target, const transfer::RetargetOptions& o) {
+  // Paced as the pairs were: the species' clip played at the target's pace, at the models' rate.
+  motion::Motion paced = onto_species(source, sb, source_ae, species, o);
+  paced.frame_time_s *= std::sqrt(target.leg_length_m / species.leg_length_m);
+  return motion::resample(paced, source_ae.spec.fps);
+}
+
+PairedClip real_pair(const std::string& name, const motion::Motion& source, const transfer::Body& sb, const AeModel& source_ae,
+                     const std::string& source_creature, const std::string& target_creature) {
+  const transfer::Body species = transfer::load_body(source_creature), tb = transfer::load_body(target_creature);
+  transfer::RetargetOptions k;
+  k.method = "kinematic", k.froude_time = true;
+  PairedClip pair;
+  pair.name = name;
+  pair.real = true;
+  pair.source = paced_species_clip(source, sb, source_ae, species, tb, k);
+  k.fps = source_ae.spec.fps;
+  pair.target = transfer::retarget_kinematic(source, sb, tb, transfer::correspond(sb, tb), k).motion;
+  const int frames = std::min(pair.source.frame_count(), pair.target.frame_count());
+  pair.source = motion::crop(pair.source, 0, frames), pair.target = motion::crop(pair.target, 0, frames);
+  return pair;
+}
+
 std::string transfer_model_path(const std::string& dir, const std::string& method, const std::string& from, const std::string& to) {
   return (std::filesystem::path(dir) / method / (from + "-" + to + ".map")).string();
 }
@@ -70,10 +94,7 @@ transfer::RetargetResult retarget_neural(const motion::Motion& source, const tra
   sum.time_scale = std::sqrt(sum.length_scale);
   sum.source_froude = std::pow(metrics::path_speed_m_s(source), 2) / (kG * sb.leg_length_m);
 
-  // Paced as the pairs were: the species' clip played at the target's pace, at the models' rate.
-  motion::Motion paced = onto_species(source, sb, models.source, species, o);
-  paced.frame_time_s *= std::sqrt(tb.leg_length_m / species.leg_length_m);
-  paced = motion::resample(paced, models.source.spec.fps);
+  const motion::Motion paced = paced_species_clip(source, sb, models.source, species, tb, o);
   const ClipFeatures clip = clip_features(with_dummies(models.source, paced), models.source.joints, models.source.spec.heading);
   const torch::Tensor condition = frame_condition(paced, species.roles, species.leg_length_m);
   const ClipFeatures rest = clip_features(motion::rest_motion(models.target.spec.skeleton, 2, paced.frame_time_s), models.target.joints,

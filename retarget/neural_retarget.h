@@ -31,6 +31,18 @@ NeuralModels load_neural_models(const std::string& dir, const std::string& metho
 transfer::RetargetResult retarget_neural(const motion::Motion& source, const transfer::Body& source_body, const NeuralModels& models,
                                          const transfer::RetargetOptions& options);
 
+// `source` as the networks read it: on the source autoencoder's skeleton (`species`, its body),
+// through the kinematic method when it is another rig, paced to `target` by equal Froude number
+// and resampled to the autoencoder's rate.
+motion::Motion paced_species_clip(const motion::Motion& source, const transfer::Body& source_body, const AeModel& source_ae,
+                                  const transfer::Body& species, const transfer::Body& target, const transfer::RetargetOptions& options);
+
+// A real clip of the source species made into a training pair (`PairedClip::real`): `source_canonical`
+// as the networks read it, and the kinematic method's carry of it onto `target_creature` at the same
+// pace and rate (its footfalls the source's, its root's travel scaled by dynamic similarity).
+PairedClip real_pair(const std::string& name, const motion::Motion& source_canonical, const transfer::Body& source_body,
+                     const AeModel& source_ae, const std::string& source_creature, const std::string& target_creature);
+
 // The file a transfer model is kept in, within a models folder.
 std::string transfer_model_path(const std::string& dir, const std::string& method, const std::string& from, const std::string& to);
 

@@ -18,6 +18,9 @@ namespace puppetry::retarget {
 struct PairedClip {
   std::string name;                // "walk_fr0.20_yaw25_s1"
   motion::Motion source, target;   // the same frames at the same rate
+  // A real source clip: its target is the kinematic method's carry of it, whose poses are not a
+  // truth; only its footfalls (the source's timing) and its root's travel are trained on.
+  bool real = false;
 };
 
 struct ProceduralPairOptions {

@@ -217,6 +217,20 @@ TEST(CliTransfer, TrainsATransferAndRetargetsAHumanOntoTheDogThroughIt) {
   r = run("retarget builtin:human-walk --to dog --method lstm --models " + models + " -o " + root + "/none.bvh");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("is not a method"), std::string::npos) << r.err;
+  // Real clips: of the source species, at least a window long at the models' pace.
+  r = run("gait --creature dog --gait trot --seconds 4 --fps 30 -o " + root + "/trot.bvh");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run("train-transfer --models " + models + " --from human --to dog --method lst --epochs 1 --real " + root + "/trot.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("trot.bvh: a dog, not a human"), std::string::npos) << r.err;
+  r = run("gait --creature human --gait walk --seconds 1 --fps 30 -o " + root + "/short.bvh");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run("train-transfer --models " + models + " --from human --to dog --method lst --epochs 1 --real " + root + "/short.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("frames at the models' pace, under one 32-frame window"), std::string::npos) << r.err;
+  r = run("train-transfer --models " + models + " --from human --to dog --method lst --epochs 1 --threads 1 --real " + root + "/walk.bvh");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find(", 1 real clips,"), std::string::npos) << r.err;
   r = run("train-transfer --models " + models + " --from human --to dog --method lstx --epochs 1");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("not a neural method"), std::string::npos) << r.err;

@@ -8,16 +8,20 @@
 #include <filesystem>
 
 #include "metrics/gait_timing.h"
+#include "motion/bvh.h"
 #include "motion/contacts.h"
 #include "motion/edit.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/normalise.h"
 #include "retarget/cpu.h"
 #include "retarget/evaluate.h"
 #include "retarget/features.h"
 #include "retarget/neural_retarget.h"
 #include "retarget/training.h"
+#include "../test_data.h"
 #include "transfer/body.h"
+#include "transfer/source.h"
 #include "transfer/yardstick.h"
 
 namespace puppetry {
@@ -275,6 +279,98 @@ TEST(SharedLatent, TrainingTogetherBringsCorrespondingMotionsLatentsTogether) {
   EXPECT_LT(after, 0.75 * before);
   EXPECT_GT(sls.record.best_validation_mpjpe_percent, 0);
   for (const auto& p : human.net->parameters()) EXPECT_TRUE(p.requires_grad()) << "training gives the autoencoders back trainable";
+}
+
+// The fraction of frames on which foot `a` of one clip and foot `b` of another are both down or both up.
+double contact_agreement(const motion::Motion& x, int a, const motion::Motion& y, int b) {
+  const motion::ContactLabels lx = motion::label_contacts(x, motion::detect_roles(x)), ly = motion::label_contacts(y, motion::detect_roles(y));
+  const int F = std::min(lx.frames, ly.frames);
+  int same = 0;
+  for (int f = 0; f < F; ++f) same += lx.in_contact(a, f) == ly.in_contact(b, f);
+  return F ? static_cast<double>(same) / F : 0;
+}
+
+TEST(TransferPairs, ARealClipIsPairedWithItsCarryInStepAtTheModelsPace) {
+  REQUIRE_SHARED_DATA();
+  const Trained& t = trained();
+  const std::string file = test::shared_file("cmu-cgspeed-mb/06_01.bvh");
+  const transfer::Source s = transfer::prepare_source(motion::normalise(motion::read_bvh(file)), file);
+  const retarget::PairedClip pair = retarget::real_pair("06_01", s.motion, s.body, t.human, "human", "dog");
+  EXPECT_TRUE(pair.real);
+  EXPECT_EQ(pair.source.frame_count(), pair.target.frame_count());
+  EXPECT_NEAR(pair.source.fps(), 30, 1e-9);
+  EXPECT_NEAR(pair.target.fps(), 30, 1e-9);
+  EXPECT_EQ(pair.source.skeleton.joint_count(), t.human.spec.skeleton.joint_count());
+  EXPECT_EQ(pair.target.skeleton.joint_count(), t.dog.spec.skeleton.joint_count());
+  // At the dog's pace: √(L_dog / L_capture) of the capture's 4.1 s.
+  const double pace = std::sqrt(transfer::load_body("dog").leg_length_m / s.body.leg_length_m);
+  EXPECT_NEAR(pair.source.duration_s(), s.motion.duration_s() * pace, 0.1);
+  // Frame for frame in step: each human foot down when the dog's hind paw on its side is.
+  const motion::Roles hr = motion::detect_roles(pair.source), dr = motion::detect_roles(pair.target);
+  const motion::ContactLabels hl = motion::label_contacts(pair.source, hr), dl = motion::label_contacts(pair.target, dr);
+  for (size_t i = 0; i < hl.feet.size(); ++i) {
+    const motion::Effector* human_foot = nullptr;
+    for (const motion::Effector& e : hr.effectors) if (e.joint == hl.feet[i]) human_foot = &e;
+    ASSERT_NE(human_foot, nullptr);
+    int hind = -1;
+    for (size_t j = 0; j < dl.feet.size(); ++j)
+      for (const motion::Effector& e : dr.effectors)
+        if (e.joint == dl.feet[j] && e.role == motion::Role::Hindlimb && e.side == human_foot->side) hind = static_cast<int>(j);
+    ASSERT_GE(hind, 0);
+    const double agree = contact_agreement(pair.source, static_cast<int>(i), pair.target, hind);
+    std::printf("06_01 at the dog's pace: foot %zu and its hind paw agree on %.2f of the frames\n", i, agree);
+    EXPECT_GT(agree, 0.8);
+  }
+}
+
+TEST(LatentTransfer, ARealClipTrainsTheMapOnItsFootfallsAndTravelNeverOnItsPoses) {
+  const Trained& t = trained();
+  models::GaitOptions g;
+  g.froude = 0.3, g.seconds = 4, g.fps = 30, g.seed = 41;
+  const motion::Motion walk = models::generate_gait(models::load_creature("human"), g).motion;
+  const transfer::Body human = transfer::load_body("human");
+  std::vector<retarget::PairedClip> pairs = t.pairs;
+  pairs.push_back(retarget::real_pair("walk", walk, human, t.human, "human", "dog"));
+  // The same pair with the dog's head and tail turned: poses the carry makes up, not a truth.
+  std::vector<retarget::PairedClip> turned = pairs;
+  motion::Motion& carry = turned.back().target;
+  const motion::Roles roles = motion::detect_roles(carry);
+  int changed = 0;
+  for (const motion::Effector& e : roles.effectors) {
+    if (e.role != motion::Role::Head && e.role != motion::Role::Tail) continue;
+    const int joint = carry.skeleton.joints[e.joint].parent;
+    for (int f = 0; f < carry.frame_count(); ++f) carry.rotation(f, joint) = motion::mul(carry.rotation(f, joint), motion::from_angle_axis(0.6, motion::Vec3::UnitX()));
+    ++changed;
+  }
+  ASSERT_EQ(changed, 2);
+  retarget::TransferSpec spec = retarget::transfer_spec(t.human, t.dog, "human", "dog");
+  spec.network.hidden = 64;
+  auto train = [&](const std::vector<retarget::PairedClip>& set, retarget::TransferSummary* summary = nullptr) {
+    torch::manual_seed(2);
+    retarget::TransferModel m = retarget::make_transfer_model(spec);
+    const retarget::TransferSummary s = retarget::train_transfer(m, const_cast<retarget::AeModel&>(t.human), const_cast<retarget::AeModel&>(t.dog), set, transfer_options(3));
+    if (summary) *summary = s;
+    return m;
+  };
+  retarget::TransferSummary with_real;
+  const retarget::TransferModel a = train(pairs, &with_real), b = train(turned), procedural = train(t.pairs);
+  EXPECT_EQ(a.record.real_clips, 1);
+  EXPECT_EQ(a.record.validation_pairs, procedural.record.validation_pairs);  // a real clip is never a held-out pair
+  EXPECT_GT(with_real.train_windows, t.summary.train_windows);
+  double poses_moved = 0, real_moved = 0;
+  const auto pa = a.net->named_parameters(), pb = b.net->named_parameters(), pp = procedural.net->named_parameters();
+  for (const auto& p : pa) {
+    poses_moved = std::max(poses_moved, (p.value() - pb[p.key()]).abs().max().item<double>());
+    real_moved = std::max(real_moved, (p.value() - pp[p.key()]).abs().max().item<double>());
+  }
+  EXPECT_EQ(poses_moved, 0.0) << "the carry's head and tail were trained on";
+  EXPECT_GT(real_moved, 1e-4) << "the real clip changed nothing";
+  // A shared latent space trains its autoencoders on procedural pairs alone.
+  retarget::TransferSpec shared = spec;
+  shared.shared = true;
+  retarget::TransferModel sls = retarget::make_transfer_model(shared);
+  EXPECT_THROW(retarget::train_transfer(sls, const_cast<retarget::AeModel&>(t.human), const_cast<retarget::AeModel&>(t.dog), pairs, transfer_options(1)),
+               motion::Error);
 }
 
 TEST(NeuralRetarget, AHumanWalkBecomesADogThatTravelsAsFarAndStandsOnTheFloor) {
