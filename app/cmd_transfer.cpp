@@ -128,6 +128,15 @@ int run_train_transfer(TransferCommand& o) {
       throw motion::Error("--real " + file + ": " + std::to_string(real.back().source.frame_count()) + " frames at the models' pace, under one " +
                           std::to_string(target.spec.window_frames) + "-frame window");
   }
+  retarget::TransferModel reverse;
+  if (o.train.cycle_weight > 0) {
+    if (real.empty()) throw motion::Error("--cycle-weight: the cycle runs on real clips; give them with --real");
+    const std::string back = retarget::transfer_model_path(o.models, o.method, o.to, o.from);
+    if (!fs::exists(back)) throw motion::Error("--cycle-weight: no map back " + back + " (train " + o.to + " -> " + o.from + " first)");
+    reverse = retarget::load_transfer_model(back);
+    retarget::check_transfer_fits(reverse, target, source, back);
+    o.train.reverse = &reverse;
+  }
   std::vector<retarget::PairedClip> pairs = retarget::procedural_pairs(models::load_creature(o.from), models::load_creature(o.to), po);
   const size_t procedural = pairs.size();
   pairs.insert(pairs.end(), std::make_move_iterator(real.begin()), std::make_move_iterator(real.end()));
@@ -195,6 +204,9 @@ Runner add_train_transfer_command(CLI::App& app) {
                   "Real clips of the source species (BVH files or folders) trained on beside the pairs: their kinematic carry onto "
                   "the target gives the footfalls and the root's travel, never the poses");
   cmd->add_option("--real-weight", o->train.real_weight, "Weight of the real clips' windows")->capture_default_str();
+  cmd->add_option("--cycle-weight", o->train.cycle_weight,
+                  "Weight of the cycle on the real clips: there and back through METHOD/TO-FROM.map (frozen), against the source's latent")
+      ->capture_default_str();
   o->frame.add_to(*cmd);
   cmd->add_option("--epochs", o->train.epochs, "Epochs (0: as many as --minutes allow)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--minutes", o->train.minutes, "Wall-clock budget (0: none)")->check(CLI::NonNegativeNumber);

@@ -165,6 +165,8 @@ void TransferTrainOptions::validate() const {
     if (!(w >= 0)) throw motion::Error("train-transfer: loss weights and weight decay must not be negative");
   if (latent_weight + motion_weight + fk_weight + contact_weight <= 0) throw motion::Error("train-transfer: every loss is off");
   if (!(real_weight >= 0)) throw motion::Error("train-transfer: --real-weight must not be negative");
+  if (!(cycle_weight >= 0)) throw motion::Error("train-transfer: --cycle-weight must not be negative");
+  if (cycle_weight > 0 && !reverse) throw motion::Error("train-transfer: --cycle-weight needs the map back (the target's to the source's)");
 }
 
 namespace {
@@ -204,6 +206,7 @@ struct WindowData {
   SideWindow source, target;
   torch::Tensor condition;  // [Cc, L]
   bool real = false;        // of a real clip (PairedClip::real): its target's contacts and root only
+  torch::Tensor target_condition;  // a real window's, for the cycle back: its carry's phase and Froude number
 };
 
 class TransferTrainer {
@@ -221,6 +224,14 @@ class TransferTrainer {
     source_ = side_of(source, model.spec.source_creature), target_ = side_of(target, model.spec.target_creature);
     for (AeModel* ae : {&source, &target})
       for (auto& p : ae->net->parameters()) p.set_requires_grad(shared_);
+    if (o.reverse) {
+      const TransferSpec& r = o.reverse->spec;
+      if (r.source_species != model.spec.target_species || r.target_species != model.spec.source_species ||
+          r.source_channels != model.spec.target_channels || r.target_channels != model.spec.source_channels || r.shared)
+        throw motion::Error("train-transfer: the map back is " + r.source_species + " to " + r.target_species + ", not " +
+                            model.spec.target_species + " to " + model.spec.source_species + " at these latents' sizes");
+      for (auto& p : o.reverse->net->parameters()) p.set_requires_grad(false);  // frozen: only the map trained moves
+    }
     torch::NoGradGuard no_grad;
     // The procedural pairs: every seventh held out to choose the epoch by. Real clips are all
     // trained on (their targets are no truth to choose by); held-out real files are the caller's.
@@ -243,6 +254,8 @@ class TransferTrainer {
     for (Side* side : {&source_, &target_})
       if (side->ae)
         for (auto& p : side->ae->net->parameters()) p.set_requires_grad(true);
+    if (o_.reverse)
+      for (auto& p : o_.reverse->net->parameters()) p.set_requires_grad(true);
   }
 
   TransferSummary run(bool resume, const std::function<void(const TransferProgress&)>& progress) {
@@ -312,9 +325,9 @@ class TransferTrainer {
     model_.record.steps = adam_.steps(), model_.record.epochs = epoch_, model_.record.seconds = elapsed();
     model_.record.best_epoch = best_epoch_, model_.record.best_validation_mpjpe_percent = best_validation_;
     model_.record.seed = o_.seed;
-    char losses[240];
-    std::snprintf(losses, sizeof losses, "latent %g, motion %g, root %g, fk %g, contact %g, real clips %g", o_.latent_weight, o_.motion_weight,
-                  o_.root_weight, o_.fk_weight, o_.contact_weight, o_.real_weight);
+    char losses[260];
+    std::snprintf(losses, sizeof losses, "latent %g, motion %g, root %g, fk %g, contact %g, real clips %g, cycle %g", o_.latent_weight,
+                  o_.motion_weight, o_.root_weight, o_.fk_weight, o_.contact_weight, o_.real_weight, o_.cycle_weight);
     model_.record.losses = losses;
     summary.curve = curve_, summary.best_epoch = best_epoch_;
     return summary;
@@ -358,6 +371,8 @@ class TransferTrainer {
     const ClipFeatures t = clip_features(with_dummies(*target_.ae, pair.target), target_.ae->joints, target_.ae->spec.heading);
     const torch::Tensor cond = frame_condition(pair.source, source_.body.roles, source_.body.leg_length_m);
     const torch::Tensor sc = contact_of(source_, pair.source), tc = contact_of(target_, pair.target);
+    const torch::Tensor target_cond =
+        pair.real && o_.reverse ? frame_condition(pair.target, target_.body.roles, target_.body.leg_length_m) : torch::Tensor();
     const int F = std::min(s.frames(), t.frames()), n = model_.spec.frames_per_latent;
     const int stride = every_window ? window_ : o_.stride_frames;
     for (int start = 0; start + window_ <= F; start += stride) {
@@ -366,6 +381,7 @@ class TransferTrainer {
       w.target = side_window(target_, t, tc, start);
       w.condition = latent_condition(cond.narrow(1, start, window_), n);
       w.real = pair.real;
+      if (pair.real && o_.reverse) w.target_condition = latent_condition(target_cond.narrow(1, start, window_), o_.reverse->spec.frames_per_latent);
       out.push_back(std::move(w));
     }
   }
@@ -475,6 +491,13 @@ class TransferTrainer {
     torch::Tensor loss = torch::zeros({});
     if (o_.latent_weight > 0 && !real)
       loss = loss + o_.latent_weight * torch::mse_loss(model_.net->normalise_target(predicted), model_.net->normalise_target(stack(targets, true)));
+    if (real && o_.cycle_weight > 0) {
+      std::vector<torch::Tensor> back_conditions;
+      for (const WindowData* w : batch) back_conditions.push_back(w->target_condition);
+      const TransferModel& reverse = *o_.reverse;
+      const torch::Tensor back = reverse.net->forward(predicted, torch::stack(back_conditions));
+      loss = loss + o_.cycle_weight * torch::mse_loss(reverse.net->normalise_target(back), reverse.net->normalise_target(stack(sources, true)));
+    }
     if (!decode) return loss;
     return loss + decoded_loss(target_, predicted, targets, mpjpe_m, real);
   }

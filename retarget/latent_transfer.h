@@ -70,6 +70,10 @@ struct TransferTrainOptions {
   double fk_weight = 100;       // joint positions by FK, in heights
   double contact_weight = 100;  // the truth's down feet: height and velocity as the truth's, in heights
   double real_weight = 1;       // on a real clip's windows (PairedClip::real: root, travel and contacts only)
+  // The cycle on real clips: source → target through the map trained, back through `reverse` (the
+  // target → source map, frozen), MSE against the source's own latent in `reverse`'s normalised units.
+  double cycle_weight = 0;
+  const TransferModel* reverse = nullptr;
   unsigned long long seed = 1;
   std::string checkpoint_path;             // written atomically after epochs (every 30 s) and on a stop
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler to stop after the current step

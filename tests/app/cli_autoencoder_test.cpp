@@ -231,6 +231,13 @@ TEST(CliTransfer, TrainsATransferAndRetargetsAHumanOntoTheDogThroughIt) {
   r = run("train-transfer --models " + models + " --from human --to dog --method lst --epochs 1 --threads 1 --real " + root + "/walk.bvh");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find(", 1 real clips,"), std::string::npos) << r.err;
+  // The cycle runs on real clips, back through the map the other way.
+  r = run("train-transfer --models " + models + " --from human --to dog --method lst --epochs 1 --cycle-weight 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("give them with --real"), std::string::npos) << r.err;
+  r = run("train-transfer --models " + models + " --from human --to dog --method lst --epochs 1 --cycle-weight 1 --real " + root + "/walk.bvh");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no map back"), std::string::npos) << r.err;
   r = run("train-transfer --models " + models + " --from human --to dog --method lstx --epochs 1");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("not a neural method"), std::string::npos) << r.err;

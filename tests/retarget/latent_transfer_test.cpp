@@ -373,6 +373,61 @@ TEST(LatentTransfer, ARealClipTrainsTheMapOnItsFootfallsAndTravelNeverOnItsPoses
                motion::Error);
 }
 
+// A real pair's cycle error: its source's first window there through `there` and back through
+// `back`, against its own latent, in `back`'s normalised units.
+double cycle_error(const retarget::AeModel& human, const retarget::TransferModel& there, const retarget::TransferModel& back,
+                   const retarget::PairedClip& pair) {
+  torch::NoGradGuard no_grad;
+  const transfer::Body hb = transfer::load_body("human"), db = transfer::load_body("dog");
+  const torch::Tensor f = retarget::clip_features(pair.source, human.joints, human.spec.heading).features.narrow(1, 0, 32).unsqueeze(0);
+  const torch::Tensor z = human.net->encode(human.net->primal_of(human.net->normalise(f)));
+  const torch::Tensor c = retarget::latent_condition(retarget::frame_condition(pair.source, hb.roles, hb.leg_length_m).narrow(1, 0, 32), 8);
+  const torch::Tensor cd = retarget::latent_condition(retarget::frame_condition(pair.target, db.roles, db.leg_length_m).narrow(1, 0, 32), 8);
+  const torch::Tensor round = back.net->forward(there.net->forward(z, c.unsqueeze(0)), cd.unsqueeze(0));
+  return torch::mse_loss(back.net->normalise_target(round), back.net->normalise_target(z)).item<double>();
+}
+
+TEST(LatentTransfer, TheCycleOnARealClipBringsItBackNearerItsOwnLatent) {
+  const Trained& t = trained();
+  retarget::AeModel& human = const_cast<retarget::AeModel&>(t.human);
+  retarget::AeModel& dog = const_cast<retarget::AeModel&>(t.dog);
+  // The way back, dog → human, on its own pairs.
+  retarget::TransferSpec back_spec = retarget::transfer_spec(dog, human, "dog", "human");
+  back_spec.network.hidden = 64;
+  torch::manual_seed(3);
+  retarget::TransferModel back = retarget::make_transfer_model(back_spec);
+  retarget::train_transfer(back, dog, human, retarget::procedural_pairs(models::load_creature("dog"), models::load_creature("human"), few_pairs()),
+                           transfer_options(10));
+  models::GaitOptions g;
+  g.gait = "jog", g.froude = 0.7, g.seconds = 4, g.fps = 30, g.seed = 43;
+  std::vector<retarget::PairedClip> pairs = t.pairs;
+  pairs.push_back(retarget::real_pair("jog", models::generate_gait(models::load_creature("human"), g).motion, transfer::load_body("human"),
+                                      human, "human", "dog"));
+  retarget::TransferSpec spec = retarget::transfer_spec(human, dog, "human", "dog");
+  spec.network.hidden = 64;
+  auto train = [&](double cycle_weight) {
+    torch::manual_seed(2);
+    retarget::TransferModel m = retarget::make_transfer_model(spec);
+    retarget::TransferTrainOptions o = transfer_options(6);
+    o.real_weight = 3, o.cycle_weight = cycle_weight, o.reverse = &back;
+    retarget::train_transfer(m, human, dog, pairs, o);
+    return m;
+  };
+  const retarget::TransferModel plain = train(0), cycled = train(30);
+  const double e_plain = cycle_error(human, plain, back, pairs.back()), e_cycled = cycle_error(human, cycled, back, pairs.back());
+  std::printf("tiny LST: a real jog there and back, latent MSE %.3f without the cycle, %.3f with it\n", e_plain, e_cycled);
+  EXPECT_LT(e_cycled, 0.8 * e_plain);
+  EXPECT_NE(cycled.record.losses.find("cycle 30"), std::string::npos) << cycled.record.losses;
+  for (const auto& p : back.net->parameters()) EXPECT_TRUE(p.requires_grad()) << "the frozen map back is given back trainable";
+  // The way back must go from the target to the source.
+  retarget::TransferTrainOptions wrong = transfer_options(1);
+  wrong.cycle_weight = 1, wrong.reverse = &t.lst;
+  retarget::TransferModel m = retarget::make_transfer_model(spec);
+  EXPECT_THROW(retarget::train_transfer(m, human, dog, pairs, wrong), motion::Error);
+  wrong.reverse = nullptr;
+  EXPECT_THROW(retarget::train_transfer(m, human, dog, pairs, wrong), motion::Error);
+}
+
 TEST(NeuralRetarget, AHumanWalkBecomesADogThatTravelsAsFarAndStandsOnTheFloor) {
   const Trained& t = trained();
   retarget::NeuralModels models;
