@@ -19,6 +19,14 @@ namespace {
 
 constexpr double kG = 9.81;
 
+// The kinematic method's carry of `source` onto `to` at equal Froude number, at `fps` (0: the
+// source's), the rest of `o` as given: how a source reaches the networks and what their feet follow.
+motion::Motion kinematic_carry(const motion::Motion& source, const transfer::Body& sb, const transfer::Body& to, double fps,
+                               transfer::RetargetOptions o) {
+  o.method = "kinematic", o.froude_time = true, o.fps = fps;
+  return transfer::retarget_kinematic(source, sb, to, transfer::correspond(sb, to), o).motion;
+}
+
 // `motion` on the autoencoder's own skeleton: as it is when it fits and stands as tall, else through
 // the kinematic method (lengths by the leg ratio, time by equal Froude number).
 motion::Motion onto_species(const motion::Motion& source, const transfer::Body& sb, const AeModel& ae, const transfer::Body& species,
@@ -29,10 +37,7 @@ motion::Motion onto_species(const motion::Motion& source, const transfer::Body& 
   } catch (const motion::Error&) {
     fits = false;
   }
-  if (fits) return source;
-  transfer::RetargetOptions k = o;
-  k.method = "kinematic", k.froude_time = true, k.fps = 0;
-  return transfer::retarget_kinematic(source, sb, species, transfer::correspond(sb, species), k).motion;
+  return fits ? source : kinematic_carry(source, sb, species, 0, o);
 }
 
 }  // namespace
@@ -48,14 +53,11 @@ motion::Motion paced_species_clip(const motion::Motion& source, const transfer::
 PairedClip real_pair(const std::string& name, const motion::Motion& source, const transfer::Body& sb, const AeModel& source_ae,
                      const std::string& source_creature, const std::string& target_creature) {
   const transfer::Body species = transfer::load_body(source_creature), tb = transfer::load_body(target_creature);
-  transfer::RetargetOptions k;
-  k.method = "kinematic", k.froude_time = true;
   PairedClip pair;
   pair.name = name;
   pair.real = true;
-  pair.source = paced_species_clip(source, sb, source_ae, species, tb, k);
-  k.fps = source_ae.spec.fps;
-  pair.target = transfer::retarget_kinematic(source, sb, tb, transfer::correspond(sb, tb), k).motion;
+  pair.source = paced_species_clip(source, sb, source_ae, species, tb, {});
+  pair.target = kinematic_carry(source, sb, tb, source_ae.spec.fps, {});
   const int frames = std::min(pair.source.frame_count(), pair.target.frame_count());
   pair.source = motion::crop(pair.source, 0, frames), pair.target = motion::crop(pair.target, 0, frames);
   return pair;
@@ -148,9 +150,7 @@ transfer::RetargetResult retarget_neural(const motion::Motion& source, const tra
   const int release = std::max(1, static_cast<int>(std::lround(0.12 * fps)));
   transfer::FootGoals goals;
   if (o.contacts == "source") {
-    transfer::RetargetOptions k = o;
-    k.method = "kinematic", k.fps = fps, k.froude_time = true;
-    const motion::Motion steps = transfer::retarget_kinematic(source, sb, tb, transfer::correspond(sb, tb), k).motion;
+    const motion::Motion steps = kinematic_carry(source, sb, tb, fps, o);
     const int F = std::min(out.frame_count(), steps.frame_count());
     out = motion::crop(out, 0, F);
     if (o.neural_root == "source")

@@ -282,8 +282,7 @@ TEST(SharedLatent, TrainingTogetherBringsCorrespondingMotionsLatentsTogether) {
 }
 
 // The fraction of frames on which foot `a` of one clip and foot `b` of another are both down or both up.
-double contact_agreement(const motion::Motion& x, int a, const motion::Motion& y, int b) {
-  const motion::ContactLabels lx = motion::label_contacts(x, motion::detect_roles(x)), ly = motion::label_contacts(y, motion::detect_roles(y));
+double contact_agreement(const motion::ContactLabels& lx, int a, const motion::ContactLabels& ly, int b) {
   const int F = std::min(lx.frames, ly.frames);
   int same = 0;
   for (int f = 0; f < F; ++f) same += lx.in_contact(a, f) == ly.in_contact(b, f);
@@ -317,14 +316,14 @@ TEST(TransferPairs, ARealClipIsPairedWithItsCarryInStepAtTheModelsPace) {
       for (const motion::Effector& e : dr.effectors)
         if (e.joint == dl.feet[j] && e.role == motion::Role::Hindlimb && e.side == human_foot->side) hind = static_cast<int>(j);
     ASSERT_GE(hind, 0);
-    const double agree = contact_agreement(pair.source, static_cast<int>(i), pair.target, hind);
+    const double agree = contact_agreement(hl, static_cast<int>(i), dl, hind);
     std::printf("06_01 at the dog's pace: foot %zu and its hind paw agree on %.2f of the frames\n", i, agree);
     EXPECT_GT(agree, 0.8);
   }
 }
 
 TEST(LatentTransfer, ARealClipTrainsTheMapOnItsFootfallsAndTravelNeverOnItsPoses) {
-  const Trained& t = trained();
+  Trained& t = trained();
   models::GaitOptions g;
   g.froude = 0.3, g.seconds = 4, g.fps = 30, g.seed = 41;
   const motion::Motion walk = models::generate_gait(models::load_creature("human"), g).motion;
@@ -348,7 +347,7 @@ TEST(LatentTransfer, ARealClipTrainsTheMapOnItsFootfallsAndTravelNeverOnItsPoses
   auto train = [&](const std::vector<retarget::PairedClip>& set, retarget::TransferSummary* summary = nullptr) {
     torch::manual_seed(2);
     retarget::TransferModel m = retarget::make_transfer_model(spec);
-    const retarget::TransferSummary s = retarget::train_transfer(m, const_cast<retarget::AeModel&>(t.human), const_cast<retarget::AeModel&>(t.dog), set, transfer_options(3));
+    const retarget::TransferSummary s = retarget::train_transfer(m, t.human, t.dog, set, transfer_options(3));
     if (summary) *summary = s;
     return m;
   };
@@ -369,8 +368,7 @@ TEST(LatentTransfer, ARealClipTrainsTheMapOnItsFootfallsAndTravelNeverOnItsPoses
   retarget::TransferSpec shared = spec;
   shared.shared = true;
   retarget::TransferModel sls = retarget::make_transfer_model(shared);
-  EXPECT_THROW(retarget::train_transfer(sls, const_cast<retarget::AeModel&>(t.human), const_cast<retarget::AeModel&>(t.dog), pairs, transfer_options(1)),
-               motion::Error);
+  EXPECT_THROW(retarget::train_transfer(sls, t.human, t.dog, pairs, transfer_options(1)), motion::Error);
 }
 
 // A real pair's cycle error: its source's first window there through `there` and back through
@@ -388,9 +386,8 @@ double cycle_error(const retarget::AeModel& human, const retarget::TransferModel
 }
 
 TEST(LatentTransfer, TheCycleOnARealClipBringsItBackNearerItsOwnLatent) {
-  const Trained& t = trained();
-  retarget::AeModel& human = const_cast<retarget::AeModel&>(t.human);
-  retarget::AeModel& dog = const_cast<retarget::AeModel&>(t.dog);
+  Trained& t = trained();
+  retarget::AeModel &human = t.human, &dog = t.dog;
   // The way back, dog → human, on its own pairs.
   retarget::TransferSpec back_spec = retarget::transfer_spec(dog, human, "dog", "human");
   back_spec.network.hidden = 64;
